@@ -26,10 +26,17 @@ pair's slot (``first[i]`` on); ``sph_ale_rates`` sums them into the rates of eve
 the pairs (j, i) of its lower neighbours with F_m and F_mv negated. Both are gathers. Each
 pair term thus enters i and j with opposite signs exactly: mass and momentum are conserved
 to the round-off of the sums.
+
+The passes are generic over the dimension d (``dimension.py``): B, the gradients, the ghost
+reflections and F_mv are d-dimensional; positions and velocities are read from their 3-vector
+storage and narrowed.
 """
+
+from typing import Any
 
 import warp as wp
 
+from warpsph.dimension import narrow, widen
 from warpsph.eos import Tait, tait_density, tait_pressure
 from warpsph.kernels import kernel_grad
 from warpsph.muscl import reconstruct_scalar, reconstruct_vector
@@ -52,12 +59,12 @@ def pair_fluxes(
     rho: wp.array(dtype=float),
     v: wp.array(dtype=wp.vec3),
     v0: wp.array(dtype=wp.vec3),
-    b: wp.array(dtype=wp.mat33),
-    grad_rho: wp.array(dtype=wp.vec3),
-    grad_v: wp.array(dtype=wp.mat33),
+    b: wp.array(dtype=Any),
+    grad_rho: wp.array(dtype=Any),
+    grad_v: wp.array(dtype=Any),
     gv: wp.array(dtype=wp.vec3),
     gsrc: wp.array(dtype=int),
-    grefl: wp.array(dtype=wp.mat33),
+    grefl: wp.array(dtype=Any),
     h: float,
     sigma: float,
     eos: Tait,
@@ -65,15 +72,16 @@ def pair_fluxes(
     limiter: int,
     wall_p_min: float,
     pair_a: wp.array(dtype=wp.vec2),
-    pair_mv: wp.array(dtype=wp.vec3),
+    pair_mv: wp.array(dtype=Any),
 ):
     """Slot first[i] + k − lower[i] for the k-th neighbour j > i of i: ((v0_j − v0_i)·A_ij,
     F_m) in ``pair_a``, F_mv in ``pair_mv``. A ghost j maps the fields of its source with R."""
     i = wp.tid() + offset
+    zero = grad_rho.dtype(0.0)
     xi = pts[i]
     rho_i = rho[i]
-    v_i = v[i]
-    v0_i = v0[i]
+    v_i = narrow(v[i], zero)
+    v0_i = narrow(v0[i], zero)
     b_i = b[i]
     gr_i = grad_rho[i]
     gv_i = grad_v[i]
@@ -81,20 +89,20 @@ def pair_fluxes(
     slot = first[i] - lower[i]
     for k in range(lower[i], count[i]):
         j = nbr[row + k]
-        dx = xi - pts[j]
+        dx = narrow(xi - pts[j], zero)
         r = wp.length(dx)
         s = j
         if j >= n_fluid:
             s = gsrc[j - n_fluid]
         rho_j = rho[s]
-        v_j = v[s]
-        v0_j = v0[s]
+        v_j = narrow(v[s], zero)
+        v0_j = narrow(v0[s], zero)
         b_j = b[s]
         gr_j = grad_rho[s]
         gv_j = grad_v[s]
         if j >= n_fluid:
             rr = grefl[j - n_fluid]
-            v_j = gv[j - n_fluid]
+            v_j = narrow(gv[j - n_fluid], zero)
             v0_j = v_j
             b_j = rr * b_j * wp.transpose(rr)
             gr_j = rr * gr_j
@@ -147,7 +155,7 @@ def sph_ale_rates(
     v0: wp.array(dtype=wp.vec3),
     gsrc: wp.array(dtype=int),
     pair_a: wp.array(dtype=wp.vec2),
-    pair_mv: wp.array(dtype=wp.vec3),
+    pair_mv: wp.array(dtype=Any),
     gravity: wp.vec3,
     d_x: wp.array(dtype=wp.vec3),
     d_omega: wp.array(dtype=float),
@@ -161,7 +169,7 @@ def sph_ale_rates(
     low = lower[i]
     s_omega = float(0.0)
     s_m = float(0.0)
-    s_mom = wp.vec3(0.0)
+    s_mom = pair_mv.dtype(0.0)
     for k in range(count[i]):
         j = nbr[row + k]
         if k < low:
@@ -184,4 +192,17 @@ def sph_ale_rates(
     d_x[i] = v0[i]
     d_omega[i] = om_i * s_omega
     d_m[i] = -2.0 * om_i * s_m
-    d_mom[i] = m[i] * gravity - 2.0 * om_i * s_mom
+    d_mom[i] = m[i] * gravity - 2.0 * om_i * widen(s_mom)
+
+
+wp.overload(
+    pair_fluxes,
+    {
+        "b": wp.array(dtype=wp.mat22),
+        "grad_rho": wp.array(dtype=wp.vec2),
+        "grad_v": wp.array(dtype=wp.mat22),
+        "grefl": wp.array(dtype=wp.mat22),
+        "pair_mv": wp.array(dtype=wp.vec2),
+    },
+)
+wp.overload(sph_ale_rates, {"pair_mv": wp.array(dtype=wp.vec2)})

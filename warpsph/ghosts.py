@@ -15,7 +15,11 @@ fields of the source with R (∇φ_G = R ∇φ_i, B_G = R B_i Rᵀ). Ghosts are 
 stage, in two passes (count, scan, write) so that their order is deterministic.
 """
 
+from typing import Any
+
 import warp as wp
+
+from warpsph.dimension import narrow
 
 NO_GHOST = wp.constant(0)
 
@@ -120,9 +124,10 @@ def make_ghosts(
     pts: wp.array(dtype=wp.vec3),
     gv: wp.array(dtype=wp.vec3),
     gsrc: wp.array(dtype=int),
-    grefl: wp.array(dtype=wp.mat33),
+    grefl: wp.array(dtype=Any),
 ):
-    """write = 0: count the ghosts of particle i; write = 1: write them from start[i] on."""
+    """write = 0: count the ghosts of particle i; write = 1: write them from start[i] on
+    (R in the dimension of ``grefl``'s type)."""
     i = wp.tid() + offset
     xi = x[i]
     vi = v[i]
@@ -145,7 +150,7 @@ def make_ghosts(
                 pts[base + k] = xi - 2.0 * d * n
                 gv[start[i] + k] = r * vi + 2.0 * wp.dot(vp, n) * n
                 gsrc[start[i] + k] = i
-                grefl[start[i] + k] = r
+                grefl[start[i] + k] = narrow(r, grefl.dtype(0.0))
             k += 1
     for q in range(n_corners):
         cv = corner[q]
@@ -166,7 +171,10 @@ def make_ghosts(
                     pts[base + k] = xg
                     gv[start[i] + k] = r2 * v1 + 2.0 * wp.dot(vc, n2) * n2
                     gsrc[start[i] + k] = i
-                    grefl[start[i] + k] = r2 * r1
+                    grefl[start[i] + k] = narrow(r2 * r1, grefl.dtype(0.0))
                 k += 1
     if write == 0:
         count[i] = k
+
+
+wp.overload(make_ghosts, {"grefl": wp.array(dtype=wp.mat22)})

@@ -10,6 +10,7 @@ x_i of W(|x_i − x_j|) is ∇_i W_ij = (dW/dr) (x_i − x_j) / r.
 """
 
 import math
+from typing import Any
 
 import warp as wp
 
@@ -46,6 +47,6 @@ def kernel_dwdr(r: float, h: float, sigma: float) -> float:
 
 
 @wp.func
-def kernel_grad(dx: wp.vec3, r: float, h: float, sigma: float) -> wp.vec3:
-    """∇_i W_ij for dx = x_i − x_j, r = |dx| > 0."""
+def kernel_grad(dx: Any, r: float, h: float, sigma: float):
+    """∇_i W_ij for dx = x_i − x_j (a 2- or 3-vector), r = |dx| > 0."""
     return dx * (kernel_dwdr(r, h, sigma) / r)

@@ -2,7 +2,8 @@
 the GIL). Every sliced kernel takes the index offset of its slice as its first input and is
 a gather (each thread writes only its own particle), so the result does not depend on the
 number of threads, nor on where the slices are cut, bit for bit. Slices hold equal numbers
-of particles, or equal costs where the caller gives the cumulative cost (``balance``).
+of particles, or equal costs where the caller gives the cumulative cost (``balance``). Light
+kernels are not sliced below ``LIGHT`` particles: a slice costs a hand-off to a thread.
 
 The launches of a kernel are recorded once (``wp.launch(..., record_cmd=True)``, one per
 slice) and replayed, with only the inputs that changed since the last launch packed again:
@@ -24,6 +25,12 @@ from contextlib import contextmanager, nullcontext
 
 import numpy as np
 import warp as wp
+
+# A hand-off of a slice to a pool thread costs 200–450 µs on this project's 2-core virtual
+# machine (the idle virtual CPU has to be woken, then the GIL passed): kernels that cost
+# ~10–40 ns a particle (state updates, ghosts, reductions) gain from slicing only beyond
+# some 50k particles, and lose below (measured at 20k: 1.3–3× slower on 2 threads).
+LIGHT = 65_536  # ``grain`` for such kernels: particles a slice at least
 
 FTZ_DAZ = 0x8040  # MXCSR bits: flush results to zero, read subnormal inputs as zero
 
@@ -130,22 +137,33 @@ class Launcher:
         cuts = np.searchsorted(cost, cost[-1] * np.arange(1, parts) / parts)
         return [0, *(int(k) for k in cuts), len(c) - 1]
 
-    def gather(self, kernel, n: int, inputs: list, bounds: list[int] | None = None) -> None:
-        """Run ``kernel(offset, *inputs)`` over particles 0..n-1 (sliced at ``bounds``)."""
+    def gather(
+        self,
+        kernel,
+        n: int,
+        inputs: list,
+        bounds: list[int] | None = None,
+        grain: int = 4,
+    ) -> None:
+        """Run ``kernel(offset, *inputs)`` over particles 0..n-1 (sliced at ``bounds``), in
+        slices of at least ``grain`` particles (``LIGHT`` for kernels that cost less than
+        handing a slice to a worker)."""
         if n <= 0:
             return
         with self.timed(kernel.key), self.flush_denormals():
-            launches = self._launches(kernel, n, inputs, bounds)
+            launches = self._launches(kernel, n, inputs, bounds, grain)
             futures = [self._pool.submit(cmd.launch) for cmd in launches[1:]]
             launches[0].launch()  # the first slice on this thread
             for f in futures:
                 f.result()
 
-    def _launches(self, kernel, n: int, inputs: list, bounds: list[int] | None) -> list:
+    def _launches(
+        self, kernel, n: int, inputs: list, bounds: list[int] | None, grain: int
+    ) -> list:
         """The recorded launches of ``kernel`` over n particles, updated to ``inputs`` and
         to the slice bounds."""
-        slices = 1 if self._pool is None or n < 4 * self._slices else self._slices
-        if slices == 1 or bounds is None:
+        slices = 1 if self._pool is None else max(1, min(self._slices, n // grain))
+        if slices == 1 or bounds is None or len(bounds) != slices + 1:
             bounds = [n * k // slices for k in range(slices + 1)]
         rec = self._recorded.get(kernel)
         if rec is None or rec[0] != n or len(rec[1]) != len(inputs) or len(rec[3]) != slices:

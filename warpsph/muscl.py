@@ -12,6 +12,8 @@ discontinuities) and L(Δ, Δ) = Δ (second order in smooth regions):
     van Albada:  L = ab (a + b) / (a² + b²)
 """
 
+from typing import Any
+
 import warp as wp
 
 MINMOD = wp.constant(0)
@@ -36,9 +38,9 @@ def limit(limiter: int, a: float, b: float) -> float:
 
 @wp.func
 def reconstruct_scalar(
-    limiter: int, phi_i: float, phi_j: float, grad_i: wp.vec3, grad_j: wp.vec3, xij: wp.vec3
+    limiter: int, phi_i: float, phi_j: float, grad_i: Any, grad_j: Any, xij: Any
 ) -> wp.vec2:
-    """(φ_L, φ_R) at the midpoint, xij = x_j − x_i."""
+    """(φ_L, φ_R) at the midpoint, xij = x_j − x_i (d-vectors: the gradients and xij)."""
     d = phi_j - phi_i
     left = phi_i + 0.5 * limit(limiter, wp.dot(grad_i, xij), d)
     right = phi_j - 0.5 * limit(limiter, wp.dot(grad_j, xij), d)
@@ -46,18 +48,18 @@ def reconstruct_scalar(
 
 
 @wp.func
-def limit_vec(limiter: int, a: wp.vec3, b: wp.vec3) -> wp.vec3:
-    """Component-wise L(a, b)."""
-    return wp.vec3(
-        limit(limiter, a[0], b[0]), limit(limiter, a[1], b[1]), limit(limiter, a[2], b[2])
-    )
+def limit_vec(limiter: int, a: Any, b: Any):
+    """Component-wise L(a, b) of two d-vectors."""
+    out = type(a)(0.0)
+    for k in range(type(a).length):
+        out[k] = limit(limiter, a[k], b[k])
+    return out
 
 
 @wp.func
-def reconstruct_vector(
-    limiter: int, v_i: wp.vec3, v_j: wp.vec3, grad_i: wp.mat33, grad_j: wp.mat33, xij: wp.vec3
-):
-    """(v_L, v_R) at the midpoint component by component; grad[a, b] = ∂v_a/∂x_b."""
+def reconstruct_vector(limiter: int, v_i: Any, v_j: Any, grad_i: Any, grad_j: Any, xij: Any):
+    """(v_L, v_R) at the midpoint component by component (d-vectors, d × d gradients);
+    grad[a, b] = ∂v_a/∂x_b."""
     d = v_j - v_i
     left = v_i + 0.5 * limit_vec(limiter, grad_i * xij, d)
     right = v_j - 0.5 * limit_vec(limiter, grad_j * xij, d)

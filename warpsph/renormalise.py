@@ -4,15 +4,19 @@
     (∇ρ)_i = B_i Σ_j ω_j (ρ_j − ρ_i) ∇_i W_ij
     (∇v)_i = [Σ_j ω_j (v_j − v_i) ⊗ ∇_i W_ij] B_i       ((∇v)[a, b] = ∂v_a/∂x_b)
 
-Both are exact for linear fields. In 2-D M is completed with M_zz = 1. Fallback: where
+Both are exact for linear fields. The sums are d-dimensional (``dimension.py``): B, ∇ρ and
+∇v are d-vectors and d × d matrices. Fallback: where
 det M_i < ``det_min`` (free surface with few neighbours, isolated droplets, corners) the
 inverse is ill-conditioned and B_i = I is used, i.e. plain SPH gradients there. The pressure
 gradient is not stored: the EOS is barotropic, so ∇p = c² ∇ρ, and the MUSCL states of p
 follow from those of ρ. The sums run over the stage's neighbour lists (``neighbours.py``).
 """
 
+from typing import Any
+
 import warp as wp
 
+from warpsph.dimension import narrow
 from warpsph.kernels import kernel_grad
 
 wp.set_module_options({"enable_backward": False})
@@ -52,35 +56,44 @@ def renormalise_gradients(
     gsrc: wp.array(dtype=int),
     h: float,
     sigma: float,
-    dim: int,
     det_min: float,
-    b_out: wp.array(dtype=wp.mat33),
-    grad_rho: wp.array(dtype=wp.vec3),
-    grad_v: wp.array(dtype=wp.mat33),
+    b_out: wp.array(dtype=Any),
+    grad_rho: wp.array(dtype=Any),
+    grad_v: wp.array(dtype=Any),
 ):
+    """B_i, (∇ρ)_i and (∇v)_i, in the dimension of the output arrays' types."""
     i = wp.tid() + offset
+    zero = grad_rho.dtype(0.0)
     xi = pts[i]
     rho_i = rho[i]
     v_i = v[i]
-    m = wp.mat33(0.0)
-    gr = wp.vec3(0.0)
-    gvel = wp.mat33(0.0)
+    m = b_out.dtype(0.0)
+    gr = zero
+    gvel = b_out.dtype(0.0)
     row = i * capacity
     for k in range(count[i]):
         xj, om_j, rho_j, v_j = neighbour_position_volume_density_velocity(
             nbr[row + k], n_fluid, pts, omega, rho, v, gv, gsrc
         )
-        dx = xi - xj
+        dx = narrow(xi - xj, zero)
         r = wp.length(dx)
         gw = om_j * kernel_grad(dx, r, h, sigma)
         m += wp.outer(-dx, gw)
         gr += (rho_j - rho_i) * gw
-        gvel += wp.outer(v_j - v_i, gw)
-    if dim == 2:
-        m[2, 2] = 1.0
-    b = wp.identity(3, dtype=float)
+        gvel += wp.outer(narrow(v_j - v_i, zero), gw)
+    b = wp.identity(n=type(zero).length, dtype=float)
     if wp.determinant(m) > det_min:
         b = wp.inverse(m)
     b_out[i] = b
     grad_rho[i] = b * gr
     grad_v[i] = gvel * b
+
+
+wp.overload(
+    renormalise_gradients,
+    {
+        "b_out": wp.array(dtype=wp.mat22),
+        "grad_rho": wp.array(dtype=wp.vec2),
+        "grad_v": wp.array(dtype=wp.mat22),
+    },
+)

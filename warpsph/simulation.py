@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import warp as wp
 
-from warpsph import fluxes, ghosts, integrator, neighbours, renormalise
+from warpsph import dimension, fluxes, ghosts, integrator, neighbours, renormalise
 from warpsph.eos import TaitEOS
 from warpsph.kernels import SUPPORT, wendland_sigma
-from warpsph.launch import Launcher
+from warpsph.launch import LIGHT, Launcher
 from warpsph.muscl import LIMITERS
 from warpsph.particles import Particles
 from warpsph.riemann import SOLVERS
@@ -99,9 +99,11 @@ class Simulation:
         self._rate = [arr(wp.vec3), arr(float), arr(float), arr(wp.vec3)]
         self._acc = [arr(wp.vec3), arr(float), arr(float), arr(wp.vec3)]
         self._pid = arr(int)  # spare for the renumbering
-        self.b = arr(wp.mat33)
-        self.grad_rho = arr(wp.vec3)
-        self.grad_v = arr(wp.mat33)
+        # d-dimensional: the renormalisation matrices, the gradients (``dimension.py``)
+        self._vec, self._mat = dimension.vector(config.dim), dimension.matrix(config.dim)
+        self.b = arr(self._mat)
+        self.grad_rho = arr(self._vec)
+        self.grad_v = arr(self._mat)
         # ghosts per particle and their exclusive scan, one more entry (0) for the total
         self._count = arr(int, n + 1)
         self._start = arr(int, n + 1)
@@ -158,7 +160,7 @@ class Simulation:
         self.pts = wp.zeros(self.n + cap, dtype=wp.vec3, device=dev)
         self.gv = wp.zeros(cap, dtype=wp.vec3, device=dev)
         self.gsrc = wp.zeros(cap, dtype=int, device=dev)
-        self.grefl = wp.zeros(cap, dtype=wp.mat33, device=dev)
+        self.grefl = wp.zeros(cap, dtype=self._mat, device=dev)
 
     def _grow_lists(self, capacity: int) -> None:
         self._capacity = capacity
@@ -167,7 +169,7 @@ class Simulation:
     def _grow_pairs(self, cap: int) -> None:
         self._pair_cap = cap
         self.pair_a = wp.zeros(cap, dtype=wp.vec2, device=self.device)
-        self.pair_mv = wp.zeros(cap, dtype=wp.vec3, device=self.device)
+        self.pair_mv = wp.zeros(cap, dtype=self._vec, device=self.device)
 
     def update_derived(self) -> None:
         p = self.p
@@ -175,6 +177,7 @@ class Simulation:
             integrator.update_derived,
             self.n,
             [p.omega, p.m, p.mom, self.eos, p.rho, p.v, p.v0, p.p],
+            grain=LIGHT,
         )
 
     def make_ghosts(self, t: float) -> None:
@@ -212,6 +215,7 @@ class Simulation:
                     self.gsrc,
                     self.grefl,
                 ],
+                grain=LIGHT,
             )
 
         launch(0)
@@ -279,7 +283,6 @@ class Simulation:
                 self.gsrc,
                 self.h,
                 self.sigma,
-                cfg.dim,
                 cfg.renorm_det_min,
                 self.b,
                 self.grad_rho,
@@ -341,7 +344,10 @@ class Simulation:
             self.grid.build(p.x, SUPPORT * self.h)
         new = [*self._y_n, self._pid]
         self.launcher.gather(
-            neighbours.gather_state, self.n, [self.grid.id, p.x, p.omega, p.m, p.mom, p.pid, *new]
+            neighbours.gather_state,
+            self.n,
+            [self.grid.id, p.x, p.omega, p.m, p.mom, p.pid, *new],
+            grain=LIGHT,
         )
         self._y_n, self._pid = [p.x, p.omega, p.m, p.mom], p.pid
         p.x, p.omega, p.m, p.mom, p.pid = new
@@ -353,6 +359,7 @@ class Simulation:
             integrator.block_max_signal_speed,
             self._blocks,
             [self.n, BLOCK, self.p.rho, self.p.v, self.eos, self._block_out],
+            grain=LIGHT // BLOCK,
         )
         with self.launcher.timed("read_max"):
             return float(self._block_out.numpy().max())
@@ -393,6 +400,7 @@ class Simulation:
                     *self._acc,
                     *state,
                 ],
+                grain=LIGHT,
             )
         self.update_derived()
         self.t += dt
