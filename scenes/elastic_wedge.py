@@ -53,7 +53,7 @@ PARAMS = {
     "n_elements": 60,
     "tank_width": 1.8,
     "tank_depth": 1.5,
-    "k_cfl": 1.2,
+    "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
     "coupling": "parallel",

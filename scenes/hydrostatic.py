@@ -21,7 +21,7 @@ PARAMS = {
     "dx": 0.0125,
     "h_over_dx": 1.5,
     "mach": 0.1,
-    "k_cfl": 1.2,
+    "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
     "gravity": 9.81,

@@ -36,7 +36,7 @@ PARAMS = {
     "dx": 0.025,
     "h_over_dx": 1.5,
     "c0_factor": 10.0,
-    "k_cfl": 1.2,
+    "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
     "coupling": "implicit",

@@ -35,7 +35,7 @@ PARAMS = {
     "panel_length": 0.6,
     "tank_width": 1.35,
     "tank_depth": 1.1,
-    "k_cfl": 1.2,
+    "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
     "n_nearest": 6,
