@@ -20,26 +20,32 @@ SENSOR_SIZE = 0.005  # the paper's 5 mm pressure sensors
 Face = Callable[[float], tuple[np.ndarray, np.ndarray]]
 
 
-def wedge_fluid(params: dict, device: str, threads: int) -> Simulation:
-    """Water at rest filling [0, tank_width] × [−tank_depth, 0]; walls set later."""
+def tank(params: dict) -> tuple[float, float]:
+    """(width, depth) of the tank, rounded to whole particle spacings so that the water's
+    lattice fills it exactly (its last rows at dx/2 from the walls)."""
     dx = params["dx"]
+    return tuple(max(1, round(params[k] / dx)) * dx for k in ("tank_width", "tank_depth"))
+
+
+def wedge_fluid(params: dict, device: str, threads: int) -> Simulation:
+    """Water at rest filling the tank [0, width] × [−depth, 0]; walls set later."""
     eos = TaitEOS(c0=params["c0"])
-    depth = max(1, round(params["tank_depth"] / dx)) * dx  # the free surface exactly at y = 0
-    parts = water_column([0.0, -depth], [params["tank_width"], 0.0], dx, eos, 0.0, device)
+    width, depth = tank(params)
+    parts = water_column([0.0, -depth], [width, 0.0], params["dx"], eos, 0.0, device)
     return Simulation(parts, [], scheme(params, eos, 0.0), device=device, threads=threads)
 
 
 def wedge_boundary(face: Face, params: dict) -> Wall:
     """One polyline, fluid on the left: the frame down to the chine, the wet face
     (``face(t)`` gives it keel → chine) back to the keel, the symmetry line down, the tank."""
-    width, depth = params["tank_width"], params["tank_depth"]
-    tank = np.array([(0.0, -depth), (width, -depth), (width, FRAME_HEIGHT)])
+    width, depth = tank(params)
+    corners = np.array([(0.0, -depth), (width, -depth), (width, FRAME_HEIGHT)])
 
     def motion(t: float):
         pts, vel = face(t)
         pts, vel = pts[::-1], vel[::-1]
-        p = np.vstack([pts[0] + (0.0, FRAME_HEIGHT), pts, tank])
-        v = np.vstack([vel[:1], vel, np.zeros((len(tank), 2))])
+        p = np.vstack([pts[0] + (0.0, FRAME_HEIGHT), pts, corners])
+        v = np.vstack([vel[:1], vel, np.zeros((len(corners), 2))])
         return p, v
 
     return Wall(motion(0.0)[0], motion=motion, name="wedge+tank")

@@ -16,8 +16,8 @@ wetted half-width grows at dc/dt = π V / (2 tan β) ≈ 267 m/s, and weak compr
 needs a small Mach number on that speed too: 0.9 at c0 = 300 m/s (p_A and w_B 40 % low,
 10 % density variations, the paper's "higher than one percent"), 0.27 at 1000 m/s, 0.13 at
 2000 m/s. Measured at dx = 5 mm in a 1.35 m × 1.1 m tank: c0 = 1000 m/s gives w_B(1.5 ms)
-−15 %, w_B(2.0 ms) −29 %, p_A −23 % against the analytical curves; c0 = 2000 m/s gives
-+11 %, +11 %, −17 %.
+−15 %, w_B(2.0 ms) −29 %, p_A −23 % against the analytical curves; c0 = 2000 m/s gave
++11 %, +11 %, −17 % before the ghost fix of session 3, p_A −20.7 % after it.
 
 Tank: 1.8 m × 1.5 m (half model). The far walls reflect the acoustic waves and block the
 flow; at c0 = 2000 m/s and dx = 10 mm, w_B(2.0 ms) is 6.9 % higher in a 1.35 m × 1.1 m
@@ -56,6 +56,7 @@ PARAMS = {
     "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
+    "shift": 0.0,  # particle shifting, off (warpsph/shifting.py; docs/scheme.md)
     "coupling": "parallel",
     "n_nearest": 6,
     "rigid": False,

@@ -19,7 +19,7 @@ compares with the time integral of the sampled F_y.
 import numpy as np
 
 from scenes import main_for
-from scenes._wedge import face_pressures, mlm, wagner, wedge_boundary, wedge_fluid
+from scenes._wedge import face_pressures, mlm, tank, wagner, wedge_boundary, wedge_fluid
 from warpsph.case import Case, Metric
 from warpsph.coupling import surface_force
 from warpsph.probes import PressureProbes
@@ -38,6 +38,7 @@ PARAMS = {
     "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",
+    "shift": 0.0,  # particle shifting, off (warpsph/shifting.py; docs/scheme.md)
     "n_nearest": 6,
     "t_end": 0.002,
     "frame_dt": 0.00025,
@@ -88,7 +89,7 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
         f_mlm = float(np.mean(series["F_y"][late] / shape["F_y"][late]))
         # the water's momentum against the sampled force's impulse, up to the time the first
         # sound wave from the keel reaches a tank wall (the wall's reaction counts after that)
-        t_sound = min(params["tank_depth"], params["tank_width"]) / params["c0"]
+        t_sound = min(tank(params)) / params["c0"]
         k = max(1, min(int(np.searchsorted(t, t_sound)), len(t)) - 1)
         f, dt = series["F_y"][: k + 1], np.diff(t[: k + 1])
         impulse = float(np.sum(0.5 * (f[1:] + f[:-1]) * dt))

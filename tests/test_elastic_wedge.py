@@ -38,7 +38,7 @@ def test_deflection_at_default_resolution():
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "known gap: p_A comes out 26 % (dx = 10 mm), 23 % (7.5 mm) and 17 % (5 mm, smaller "
+    "known gap: p_A comes out 26 % (dx = 10 mm), 23 % (7.5 mm) and 21 % (5 mm, smaller "
     "tank) below the analytical 7.26 MPa; the rigid wedge's keel pressure is 0.79, 0.85 of "
     "Wagner's at c0 = 1000, 2000 m/s, independent of dx (docs/scheme.md, Known limits)"))
 def test_keel_pressure_against_analytical(wedge_run):

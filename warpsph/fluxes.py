@@ -4,14 +4,17 @@ For each pair (i, j), e_ij = (x_j − x_i)/|x_j − x_i|, A_ij = B_ij ∇_i W_ij
 B_ij = (B_i + B_j)/2, and the Riemann solution (ρ_E, v_E, p_E) at the midpoint between the
 MUSCL states (``muscl.py``, ``riemann.py``), v0_ij = (v0_i + v0_j)/2:
 
-    dω_i/dt      =   ω_i Σ_j ω_j (v0_j − v0_i) · A_ij
+    dω_i/dt      =   ω_i Σ_j ω_j (v_j − v_i) · A_ij
     dm_i/dt      = − ω_i Σ_j ω_j 2 ρ_E (v_E − v0_ij) · A_ij
     d(m_i v_i)/dt = m_i g − ω_i Σ_j ω_j 2 [ρ_E v_E ((v_E − v0_ij) · A_ij) + p_E A_ij]
 
 v_E = u* e_ij + the tangential velocity of the upwind state (the side the flux
 (u* − v0_ij·e_ij) comes from; their mean when it is zero). A_ji = −A_ij and the Riemann
 solution of (j, i) mirrors that of (i, j), so every pair term is antisymmetric: total mass
-and momentum are conserved between fluid particles.
+and momentum are conserved between fluid particles. The particles move with v0 = v, or with
+v0 = v + δ where shifting is on (``shifting.py``); the volumes follow the fluid's dilatation
+(v, not v0) either way, and a ghost's v0 is the mirror of its source's (no flux through a
+wall).
 
 Walls hold no tension: between a particle and a ghost, p* is clipped from below at
 ``wall_p_min`` (SPHConfig, 0 Pa gauge by default; −inf turns the clip off). A ghost under
@@ -21,7 +24,7 @@ the clip, water separates from a wall rather than being pulled through it.
 
 Two passes over the stage's neighbour lists (``neighbours.py``). ``pair_fluxes`` evaluates
 each fluid pair once, from its lower index i, and each (fluid, ghost) pair, storing
-(v0_j − v0_i)·A_ij, F_m = ρ_E (v_E − v0_ij)·A_ij and F_mv = F_m v_E + p_E A_ij in the
+(v_j − v_i)·A_ij, F_m = ρ_E (v_E − v0_ij)·A_ij and F_mv = F_m v_E + p_E A_ij in the
 pair's slot (``first[i]`` on); ``sph_ale_rates`` sums them into the rates of every particle,
 the pairs (j, i) of its lower neighbours with F_m and F_mv negated. Both are gathers. Each
 pair term thus enters i and j with opposite signs exactly: mass and momentum are conserved
@@ -74,7 +77,7 @@ def pair_fluxes(
     pair_a: wp.array(dtype=wp.vec2),
     pair_mv: wp.array(dtype=Any),
 ):
-    """Slot first[i] + k − lower[i] for the k-th neighbour j > i of i: ((v0_j − v0_i)·A_ij,
+    """Slot first[i] + k − lower[i] for the k-th neighbour j > i of i: ((v_j − v_i)·A_ij,
     F_m) in ``pair_a``, F_mv in ``pair_mv``. A ghost j maps the fields of its source with R."""
     i = wp.tid() + offset
     zero = grad_rho.dtype(0.0)
@@ -102,8 +105,8 @@ def pair_fluxes(
         gv_j = grad_v[s]
         if j >= n_fluid:
             rr = grefl[j - n_fluid]
+            v0_j = narrow(gv[j - n_fluid], zero) + rr * (v0_j - v_j)  # the shift mirrored
             v_j = narrow(gv[j - n_fluid], zero)
-            v0_j = v_j
             b_j = rr * b_j * wp.transpose(rr)
             gr_j = rr * gr_j
             gv_j = rr * gv_j * wp.transpose(rr)
@@ -137,7 +140,7 @@ def pair_fluxes(
             vt = v_r - u_r * e
         v_e = u_star * e + vt
         flux = rho_e * wp.dot(v_e - v0_ij, a)
-        pair_a[slot + k] = wp.vec2(wp.dot(v0_j - v0_i, a), flux)
+        pair_a[slot + k] = wp.vec2(wp.dot(v_j - v_i, a), flux)
         pair_mv[slot + k] = flux * v_e + p_star * a
 
 

@@ -16,8 +16,9 @@ from typing import Any
 
 import warp as wp
 
-from warpsph.dimension import narrow
+from warpsph.dimension import narrow, widen
 from warpsph.kernels import kernel_grad
+from warpsph.shifting import shift_velocity
 
 wp.set_module_options({"enable_backward": False})
 
@@ -57,11 +58,14 @@ def renormalise_gradients(
     h: float,
     sigma: float,
     det_min: float,
+    shift: float,
     b_out: wp.array(dtype=Any),
     grad_rho: wp.array(dtype=Any),
     grad_v: wp.array(dtype=Any),
+    v0: wp.array(dtype=wp.vec3),
 ):
-    """B_i, (∇ρ)_i and (∇v)_i, in the dimension of the output arrays' types."""
+    """B_i, (∇ρ)_i and (∇v)_i, in the dimension of the output arrays' types; with
+    shift = ζ h c0 > 0 also the transport velocity v0_i = v_i + δ_i (``shifting.py``)."""
     i = wp.tid() + offset
     zero = grad_rho.dtype(0.0)
     xi = pts[i]
@@ -70,14 +74,21 @@ def renormalise_gradients(
     m = b_out.dtype(0.0)
     gr = zero
     gvel = b_out.dtype(0.0)
+    grad_c = zero
+    own_ghosts = int(0)
     row = i * capacity
     for k in range(count[i]):
+        j = nbr[row + k]
+        if j >= n_fluid:
+            if gsrc[j - n_fluid] == i:
+                own_ghosts += 1
         xj, om_j, rho_j, v_j = neighbour_position_volume_density_velocity(
-            nbr[row + k], n_fluid, pts, omega, rho, v, gv, gsrc
+            j, n_fluid, pts, omega, rho, v, gv, gsrc
         )
         dx = narrow(xi - xj, zero)
         r = wp.length(dx)
         gw = om_j * kernel_grad(dx, r, h, sigma)
+        grad_c += gw
         m += wp.outer(-dx, gw)
         gr += (rho_j - rho_i) * gw
         gvel += wp.outer(narrow(v_j - v_i, zero), gw)
@@ -87,6 +98,8 @@ def renormalise_gradients(
     b_out[i] = b
     grad_rho[i] = b * gr
     grad_v[i] = gvel * b
+    if shift > 0.0 and own_ghosts <= 1:  # not in a concave corner (shifting.py)
+        v0[i] = v_i + widen(shift_velocity(shift, grad_c, m))
 
 
 wp.overload(

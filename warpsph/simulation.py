@@ -42,6 +42,7 @@ class SPHConfig:
     riemann: str = "acoustic"
     limiter: str = "vanleer"
     renorm_det_min: float = 0.3
+    shift: float = 0.0  # ζ of the particle shifting δ = −ζ h c0 ∇C (shifting.py); 0: off
     wall_p_min: float = 0.0  # Pa, gauge: the lowest pressure a wall exerts (fluxes.py)
 
     def __post_init__(self):
@@ -57,6 +58,8 @@ class SPHConfig:
             raise ValueError(f"riemann must be one of {sorted(SOLVERS)}, got {self.riemann!r}")
         if self.limiter not in LIMITERS:
             raise ValueError(f"limiter must be one of {sorted(LIMITERS)}, got {self.limiter!r}")
+        if not 0.0 <= self.shift <= 1.0:
+            raise ValueError(f"shift must be in [0, 1], got {self.shift}")
         if self.wall_p_min != self.wall_p_min or self.wall_p_min == float("inf"):
             raise ValueError(f"wall_p_min must be a pressure or -inf, got {self.wall_p_min}")
 
@@ -284,9 +287,11 @@ class Simulation:
                 self.h,
                 self.sigma,
                 cfg.renorm_det_min,
+                float(cfg.shift * self.h * cfg.eos.c0),
                 self.b,
                 self.grad_rho,
                 self.grad_v,
+                p.v0,
             ],
             bounds,
         )
