@@ -9,7 +9,8 @@ solution's Cp_max = 6.927 (at 10° the peak, Cp_max = 77.85, is a few mm wide an
 finer resolution). At both angles the force within 15 % of the modified Logvinovich model
 (Korobkin 2004; scenes/_wedge.py), which keeps the body-shape terms Wagner drops (0.90 and
 0.76 of Wagner's force at 10° and 30°). The similarity solution's own force coefficient is
-not stored in the project."""
+not stored in the project. With particle shifting on (`shift`), the load is checked against
+the water's momentum."""
 
 from helpers import build_scene, run_to_end
 
@@ -33,3 +34,13 @@ def test_30_degree_wedge_peak_pressure_against_zhao_faltinsen():
     metrics = metrics_of(deadrise_deg=30.0)
     for name in ("cp_max_over_zhao_faltinsen", "F_y_over_mlm"):
         assert metrics[name].passed, metrics[name].as_dict()
+
+
+def test_shifting_makes_the_wall_load_consistent_with_the_water_momentum():
+    """With particle shifting (warpsph/shifting.py) the face's first row carries no excess
+    pressure, and the water's momentum comes closer to the impulse of the sampled force
+    (exact consistency: 1). Measured at 10°: 0.807 with shifting, 0.731 without; the force
+    stays within 15 % of the modified Logvinovich model (0.936)."""
+    metrics = metrics_of(shift=0.05)
+    assert metrics["impulse_over_sampled"].value > 0.78, metrics["impulse_over_sampled"]
+    assert metrics["F_y_over_mlm"].passed, metrics["F_y_over_mlm"].as_dict()
