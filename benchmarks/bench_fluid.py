@@ -23,7 +23,7 @@ virtual machine the second core's speed varies from minute to minute. Beside it,
 *ceiling*: the speed-up of a compute-bound kernel with no memory traffic (200 sines a
 particle), sliced the same way and measured the same way, in the same run.
 
-JSON rows: case, particles, threads, device, h_over_dx, dx, neighbours_per_particle,
+JSON rows: case, particles, threads, device, h_over_dx, k_cfl, dx, neighbours_per_particle,
 steps_per_s, particle_steps_per_s, ns_per_particle_stage, s_per_simulated_s (wall seconds
 per simulated second), dt, kernels_ns_per_particle_stage, speedup_interleaved and
 ceiling_speedup (threads > 1 only), array_bytes_per_particle (every
@@ -149,6 +149,7 @@ def worker(spec: dict) -> dict:
         "particles": sim.n,
         "dx": params["dx"],
         "h_over_dx": params["h_over_dx"],
+        "k_cfl": sim.cfg.k_cfl,
         "warm_start_s": warm_start,
     }
     if spec.get("cache"):
