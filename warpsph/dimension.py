@@ -17,19 +17,13 @@ import warp as wp
 
 
 def vector(dim: int) -> type:
-    """The d-vector type: wp.vec2 or wp.vec3."""
-    return {2: wp.vec2, 3: wp.vec3}[check(dim)]
+    """The d-vector type: wp.vec2 or wp.vec3 (``SPHConfig`` checks d)."""
+    return {2: wp.vec2, 3: wp.vec3}[dim]
 
 
 def matrix(dim: int) -> type:
     """The d × d matrix type: wp.mat22 or wp.mat33."""
-    return {2: wp.mat22, 3: wp.mat33}[check(dim)]
-
-
-def check(dim: int) -> int:
-    if dim not in (2, 3):
-        raise ValueError(f"dim must be 2 or 3, got {dim}")
-    return dim
+    return {2: wp.mat22, 3: wp.mat33}[dim]
 
 
 @wp.func

@@ -105,8 +105,9 @@ def pair_fluxes(
         gv_j = grad_v[s]
         if j >= n_fluid:
             rr = grefl[j - n_fluid]
-            v0_j = narrow(gv[j - n_fluid], zero) + rr * (v0_j - v_j)  # the shift mirrored
-            v_j = narrow(gv[j - n_fluid], zero)
+            v_g = narrow(gv[j - n_fluid], zero)
+            v0_j = v_g + rr * (v0_j - v_j)  # the source's shift, mirrored
+            v_j = v_g
             b_j = rr * b_j * wp.transpose(rr)
             gr_j = rr * gr_j
             gv_j = rr * gv_j * wp.transpose(rr)
