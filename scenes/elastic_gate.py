@@ -61,6 +61,7 @@ PARAMS = {
     "shift": 0.05,  # particle shifting (warpsph/shifting.py; 0 turns it off)
     "coupling": "implicit",
     "coupling_tol": 1e-3,
+    "load": "sampled",  # the gate's load: eq 18, or "reaction" (warpsph/coupling.py)
     "gravity": 9.81,
     "t_end": 0.4,
     "frame_dt": 0.01,
@@ -105,7 +106,12 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
     # whose sub-iterations stall, and count them in the series. The wall is the wet
     # surface: the downstream face clamp → tip, the water's face tip → clamp.
     coupling = FSICoupling(
-        sim, structure, mode=params["coupling"], tol=params["coupling_tol"], strict=False
+        sim,
+        structure,
+        mode=params["coupling"],
+        load=params["load"],
+        tol=params["coupling_tol"],
+        strict=False,
     )
     wall_top = 1.5 * hw
 

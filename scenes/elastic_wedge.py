@@ -10,6 +10,16 @@ It is integrated with HHT-α (α = 0.1). With average-acceleration Newmark, its 
 the panel's speed near the keel reached 77 m/s and the keel 80 MPa at 2 ms. At the default
 c0 the two integrators agree within 0.5 % in w_B and 0.1 % in p_A (10 and 7.5 mm).
 
+Load: the force the water exerted on the face over the fluid's last step (the reaction of
+the ghost pairs' fluxes, ``load="reaction"`` in warpsph/coupling.py), not the paper's eq-18
+sampling (``--set load=sampled``). Before the tank's echo the eq-18 load is 1.47 times the
+water's momentum rate at dx = 10, 7.5 and 5 mm alike (the face's first particle row is
+over-pressured, docs/scheme.md): it bent the panel 1.5 (10 mm) to 1.2 (5 mm) times as far
+as the analytical curve by 1 ms, and its w_B fell with dx without settling (+16 % to
+−20 % at 2 ms from 10 to 3.75 mm). With the reaction, at 10 / 7.5 / 5 / 3.75 mm: w_B
+−16 / −18 / −18 / −19 % at 1.5 ms and −16 / −15 / −16 / −17 % at 2.0 ms, p_A −20.3 / −18.3
+/ −17.4 / −17.2 %.
+
 Probes (x horizontal from the keel): w_B the panel deflection at x = 0.3 m, normal to the
 panel, positive into the wedge; p_A, p_D, p_B, p_C the pressure at x = 0, 0.15, 0.3, 0.45 m
 averaged over a 5 mm sensor; F_y the vertical force per unit span on the whole wedge.
@@ -19,12 +29,13 @@ Sound speed: c0 = 2000 m/s by default, not 300 m/s (Mach 0.1 on the entry speed)
 wetted half-width grows at dc/dt = π V / (2 tan β) ≈ 267 m/s, and weak compressibility
 needs a small Mach number on that speed too: 0.9 at c0 = 300 m/s (p_A and w_B 40 % low,
 10 % density variations, the paper's "higher than one percent"), 0.27 at 1000 m/s, 0.13 at
-2000 m/s. Measured at dx = 5 mm in a 1.35 m × 1.1 m tank: c0 = 1000 m/s gives w_B(1.5 ms)
-−15 %, w_B(2.0 ms) −29 %, p_A −23 % against the analytical curves; c0 = 2000 m/s gave
-+11 %, +11 %, −17 % before the ghost fix of session 3, p_A −20.7 % after it.
+2000 m/s. Measured at dx = 5 mm in a 1.35 m × 1.1 m tank with the eq-18 load: c0 = 1000
+m/s gives w_B(1.5 ms) −15 %, w_B(2.0 ms) −29 %, p_A −23 % against the analytical curves;
+c0 = 2000 m/s gave +11 %, +11 %, −17 % before the ghost fix of session 3, p_A −20.7 %
+after it.
 
 Tank: 1.8 m × 1.5 m (half model). The far walls reflect the acoustic waves and block the
-flow; at c0 = 2000 m/s and dx = 10 mm, w_B(2.0 ms) is 6.9 % higher in a 1.35 m × 1.1 m
+flow; at c0 = 2000 m/s and dx = 10 mm (eq-18 load), w_B(2.0 ms) is 6.9 % higher in a 1.35 m × 1.1 m
 tank and 2.7 % higher in this one than in a 2.7 m × 2.2 m tank; w_B(1.5 ms) 2.3 % and
 0.3 %; p_A agrees to 0.1 % (tests/test_wedge_tank.py, slow).
 
@@ -64,6 +75,7 @@ PARAMS = {
     "constant_mass": False,  # True: the Riemann mass flux into the volumes (warpsph/fluxes.py)
     "shift": 0.0,  # particle shifting, off (warpsph/shifting.py; docs/scheme.md)
     "coupling": "parallel",
+    "load": "reaction",  # the panel's load: the water's push, or "sampled" (eq 18)
     "n_nearest": 6,
     "rigid": False,
     "t_end": 0.0022,
@@ -110,7 +122,9 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
     )
 
     sim = wedge_fluid(params, device, threads)
-    coupling = FSICoupling(sim, structure, mode=params["coupling"], n_nearest=params["n_nearest"])
+    coupling = FSICoupling(
+        sim, structure, mode=params["coupling"], load=params["load"], n_nearest=params["n_nearest"]
+    )
     sim.set_walls([wedge_boundary(coupling.surface_at, params)])
 
     node_b = int(np.argmin(np.abs(panel.nodes[:, 0] - X_B)))
@@ -125,6 +139,7 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
         row.update(
             {
                 "F_y": 2.0 * float(f[1]),
+                "F_y_load": 2.0 * float(coupling.force[1]),
                 "work": 2.0 * coupling.work,
                 "E_elastic": 2.0 * e_el,
                 "E_kinetic": 2.0 * e_kin,

@@ -40,6 +40,7 @@ PARAMS = {
     "riemann": "acoustic",
     "limiter": "vanleer",
     "coupling": "implicit",
+    "load": "sampled",  # the plate's load: eq 18, or "reaction" (warpsph/coupling.py)
     "gravity": 9.81,
     "t_end": 0.2,
     "frame_dt": 0.01,
@@ -76,7 +77,7 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
     eos = TaitEOS(c0=params["c0_factor"] * np.sqrt(2.0 * g * hgt))
     parts = water_column([0.0, 0.0], [w, hgt], dx, eos, g, device)
     sim = Simulation(parts, [], scheme(params, eos, g), device=device, threads=threads)
-    coupling = FSICoupling(sim, structure, mode=params["coupling"])
+    coupling = FSICoupling(sim, structure, mode=params["coupling"], load=params["load"])
     top = 1.5 * hgt
 
     def boundary(time: float):

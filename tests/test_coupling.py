@@ -1,6 +1,7 @@
 """Coupling (issue 4): the FEM load vector equals the integral of the sampled pressure over
 the wet surface (one face, or both faces and the end); a structure held rigid reproduces
-the rigid-wall result; a wet point samples only the water on its own side."""
+the rigid-wall result; a wet point samples only the water on its own side. The reaction
+load: the walls' force is the fluid's momentum rate, and the structure receives it."""
 
 import numpy as np
 import pytest
@@ -8,11 +9,12 @@ from helpers import build_scene, run_to_end
 
 from fem import Beam, Material, Structure
 from scenes import elastic_wedge
-from warpsph.coupling import surface_force
+from warpsph.coupling import reaction_pressure, surface_force
 from warpsph.eos import TaitEOS
 from warpsph.particles import Particles, lattice
 from warpsph.probes import PressureProbes
 from warpsph.simulation import Simulation, SPHConfig
+from warpsph.walls import Wall
 
 
 def test_load_vector_equals_pressure_integral():
@@ -103,3 +105,69 @@ def test_probes_read_the_water_on_their_own_side():
     assert probes.sample(dry_face, np.array([[0.0, 1.0]]))[0] == 0.0
     wet_face = np.array([[0.02, 0.0]])
     assert probes.sample(wet_face, np.array([[0.0, -1.0]]))[0] == pytest.approx(p_water, rel=1e-5)
+
+
+def test_reaction_pressure_carries_the_forces():
+    """Forces at points near a straight polyline become pressures at its points whose
+    integral (``surface_force``) is the forces' normal resultant; one force is shared
+    between its segment's two ends linearly."""
+    pts = np.stack([np.linspace(0.0, 0.6, 13), np.linspace(0.0, 0.1, 13)], 1)
+    n = np.array([0.1, -0.6]) / np.hypot(0.1, 0.6)  # into the water, below the line
+    nrm = np.tile(n, (len(pts), 1))
+    rng = np.random.default_rng(4)
+    s = rng.uniform(0.0, 1.0, 40)
+    x = pts[0] + s[:, None] * (pts[-1] - pts[0]) + rng.uniform(0.001, 0.01, (40, 1)) * n
+    f = -rng.uniform(1e3, 5e3, (40, 1)) * n + rng.uniform(-1e2, 1e2, (40, 1)) * n[::-1]
+    p = reaction_pressure(pts, nrm, x, f)
+    assert np.all(p >= 0.0)
+    assert np.allclose(surface_force(pts, nrm, p), (f @ n).sum() * n, rtol=1e-12)
+    # one force 30 % of the way along segment 4: 0.7 of it to point 4, 0.3 to point 5
+    one = reaction_pressure(pts, nrm, (0.7 * pts[4] + 0.3 * pts[5])[None], -1e3 * n[None])
+    assert np.flatnonzero(one).tolist() == [4, 5]
+    assert one[4] / one[5] == pytest.approx(0.7 / 0.3, rel=1e-12)
+
+
+def test_wall_reaction_is_the_fluids_momentum_rate():
+    """The force the particles exert on all the walls, averaged over a step with the RK4
+    weights, is minus the fluid's momentum change over the step less gravity's: Newton's
+    third law, to float32 round-off. Water in a closed box, sloshing."""
+    dx = 0.01
+    x = lattice([0.0, 0.0], [0.3, 0.2], dx)
+    v = np.stack([0.5 * np.sin(np.pi * x[:, 1] / 0.2), np.zeros(len(x))], 1)
+    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), np.full(len(x), 1000.0), v, "cpu")
+    box = Wall([(0.0, 0.3), (0.0, 0.0), (0.3, 0.0), (0.3, 0.3)], name="box")
+    sim = Simulation(parts, [box], SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, -9.81, 0)))
+    kinds = np.ones(sim.walls.n_pieces + sim.walls.n_corners, np.int32)
+    sim.track_wall_reaction(kinds)
+    mass = float(sim.p.m.numpy().sum())
+    for _ in range(3):
+        p0 = sim.momentum()
+        dt = sim.step()
+        rate = (sim.momentum() - p0) / dt
+        force = sim.wall_force.numpy().astype(np.float64).sum(axis=0)
+        expected = np.array([0.0, -9.81 * mass, 0.0]) - rate
+        assert np.abs(force - expected).max() < 1e-4 * 9.81 * mass, (force, expected)
+    assert abs(force[0]) > 0.05 * 9.81 * mass  # the slosh pushes on the side walls
+
+
+def test_reaction_load_is_what_the_fluid_felt():
+    """The elastic wedge, held rigid, loaded with the wall reaction: the load's vertical
+    resultant at each step is the fluid's momentum change over the step before (no other
+    wall touches the water's vertical momentum before the tank's echo), within 2 % (the
+    face's tangential share is dropped; with the eq-18 load it is 1.47 times as much); the
+    walls tracked are the face (with the frame) and the keel's corner, not the symmetry
+    plane or the tank."""
+    case = build_scene(elastic_wedge, rigid=True, load="reaction", t_end=0.0003)
+    coupling, sim = case.stepper, case.sim
+    rates = []
+    for _ in range(40):
+        p0 = sim.momentum()[1]
+        dt = coupling.step()  # under the load of the step before's reaction
+        rates.append((coupling.force[1], -(sim.momentum()[1] - p0) / dt))
+    walls = sim.walls
+    marked = np.flatnonzero(sim._reaction_kinds.numpy()) - walls.n_corners
+    assert marked.tolist() == [-1, 0]  # the keel corner (kind −1), the frame + face piece
+    applied, felt = np.array(rates).T
+    assert felt[-1] > 1e5
+    assert np.allclose(applied[1:], felt[:-1], rtol=0.02)  # measured: 0.3–1.6 %
+    coupling.close()

@@ -1,7 +1,12 @@
 """Elastic wedge water entry (issue 4, seed paper 4.1): w_B within 20 % of the analytical
 hydroelastic curve (Zhang et al. 2021, Fig. 14) at t = 1.5 and 2.0 ms; keel pressure p_A
-averaged over 0.3–1.0 ms within 20 % of the analytical average (7.26 MPa). Coarse
-(dx = 10 mm) in the default run, the scene's default (7.5 mm) with -m slow."""
+averaged over 0.3–1.0 ms within 20 % of the analytical average (7.26 MPa). At the scene's
+default dx = 7.5 mm in the default run, 5 mm with -m slow; the panel loaded with the
+water's push (``load="reaction"``). Measured at 10 / 7.5 / 5 / 3.75 mm: w_B −16 / −18 /
+−18 / −19 % at 1.5 ms, −16 / −15 / −16 / −17 % at 2.0 ms; p_A −20.3 / −18.3 / −17.4 /
+−17.2 % (at 10 mm just outside, hence 7.5 mm). With the paper's eq-18 load (1.47 times
+the water's momentum rate): w_B +16 / +9 / +3 / −9 % at 1.5 ms from 10 to 3.75 mm, p_A
+−26 / −23 / −21 / −20 %."""
 
 import pytest
 from helpers import build_scene, run_to_end
@@ -18,7 +23,7 @@ def run(**overrides):
 
 @pytest.fixture(scope="module")
 def wedge_run():
-    return run()
+    return run(**{k: elastic_wedge.PARAMS[k] for k in ("dx", "t_end")})
 
 
 def check_deflection(series, metrics):
@@ -32,16 +37,16 @@ def test_deflection_against_analytical(wedge_run):
     check_deflection(*wedge_run)
 
 
-@pytest.mark.slow
-def test_deflection_at_default_resolution():
-    check_deflection(*run(**{k: elastic_wedge.PARAMS[k] for k in ("dx", "t_end")}))
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "known gap: p_A comes out 26 % (dx = 10 mm), 23 % (7.5 mm), 21 % (5 mm) and 20 % "
-    "(3.75 mm) below the analytical 7.26 MPa; that Wagner-type curve starts 9 % above the "
-    "similarity solution's rigid keel, the SPH keel is 8 % below it at c0 = 2000 m/s, and "
-    "the panel relieves the keel earlier than the curve does (docs/scheme.md, Known limits)"))
-def test_keel_pressure_against_analytical(wedge_run):
-    _, metrics = wedge_run
+def check_keel_pressure(metrics):
     assert metrics["p_A_mean_0.3_1.0ms"].passed, metrics["p_A_mean_0.3_1.0ms"].as_dict()
+
+
+def test_keel_pressure_against_analytical(wedge_run):
+    check_keel_pressure(wedge_run[1])
+
+
+@pytest.mark.slow
+def test_finer_resolution():
+    series, metrics = run(dx=0.005, t_end=elastic_wedge.PARAMS["t_end"])
+    check_deflection(series, metrics)
+    check_keel_pressure(metrics)

@@ -108,6 +108,10 @@ def one_error_line(capsys) -> str:
             ["elastic-wedge", "--set", "integrator=euler"],
             "integrator must be one of ['generalized-alpha', 'hht', 'newmark'], got 'euler'",
         ),
+        (
+            ["elastic-wedge", "--set", "load=pressure"],
+            "load must be 'sampled' or 'reaction', got 'pressure'",
+        ),
         (["hydrostatic", "--checkpoint-every", "0"], "--checkpoint-every must be > 0"),
         ([], "run needs a SCENE (or --resume DIR)"),
     ],

@@ -5,7 +5,14 @@ Per coupled step of size Δt (the fluid's CFL step):
 1. the pressure at each wet-surface point of the structure is sampled from the fluid
    (``probes.PressureProbes``: mean of the N nearest particles, eq 18, of those on the
    fluid side of the surface's normal there) and handed to the
-   structure, which turns it into consistent nodal loads;
+   structure, which turns it into consistent nodal loads. With ``load="reaction"``
+   (beyond the paper) the load is instead the force the fluid exerted on the wet surface's
+   walls over the previous step, the reaction of the ghost pairs' momentum fluxes
+   (``Simulation.track_wall_reaction``), turned into pressures at the wet points
+   (``reaction_pressure``): what the structure receives is then exactly what the fluid
+   felt, to the one step's lag. The two differ: on the elastic wedge before the tank's
+   echo the eq-18 load is 1.47 times the fluid's momentum rate at dx = 10, 7.5 and 5 mm
+   (docs/scheme.md);
 2. the structure advances over [t, t + Δt] with ``structure_substeps`` substeps, and the
    fluid advances one RK4 step over the same interval. The wall that the ghosts mirror is
    the wet surface, linear in time over the step:
@@ -50,6 +57,37 @@ def segment_normals(points: np.ndarray, normals: np.ndarray) -> tuple[np.ndarray
     return length, (1.0 if side >= 0.0 else -1.0) * n_seg
 
 
+def reaction_pressure(
+    points: np.ndarray, normals: np.ndarray, x: np.ndarray, force: np.ndarray
+) -> np.ndarray:
+    """Pressures (m,) at the polyline's points that carry the forces ``force`` (k, 2) that
+    act at ``x`` (k, 2): each force goes to the two end points of the segment nearest to
+    its point, shared linearly (hat functions), and p_j = −F_j·n_j / ℓ_j, ℓ_j half the
+    length of the point's segments, n the segment normals (``segment_normals``) averaged
+    at the point. ``surface_force`` of the result is the forces' normal resultant on a
+    straight polyline; their tangential part (no shear at a free-slip wall) is dropped."""
+    length, n_seg = segment_normals(points, normals)
+    a, ab = points[:-1], np.diff(points, axis=0)
+    s = np.einsum("ksd,sd->ks", x[:, None, :] - a[None], ab) / (length * length)
+    s = np.clip(s, 0.0, 1.0)
+    d = np.linalg.norm(x[:, None, :] - (a[None] + s[..., None] * ab[None]), axis=2)
+    seg = np.argmin(d, axis=1)
+    share = s[np.arange(len(x)), seg]
+    nodal = np.zeros((len(points), 2))
+    np.add.at(nodal, seg, (1.0 - share)[:, None] * force)
+    np.add.at(nodal, seg + 1, share[:, None] * force)
+    half = np.zeros(len(points))
+    half[:-1] += 0.5 * length
+    half[1:] += 0.5 * length
+    n_pt = np.zeros((len(points), 2))
+    n_pt[:-1] += n_seg
+    n_pt[1:] += n_seg
+    flat = np.linalg.norm(n_pt, axis=1) == 0.0  # a turn back on itself: one segment's
+    n_pt[flat] = np.vstack([n_seg, n_seg[-1:]])[flat]
+    n_pt /= np.linalg.norm(n_pt, axis=1, keepdims=True)
+    return -np.sum(nodal * n_pt, axis=1) / half
+
+
 def surface_force(points: np.ndarray, normals: np.ndarray, p: np.ndarray) -> np.ndarray:
     """∫ p (−n) ds over the polyline, p linear between points, n the segment normals
     (``segment_normals``). Returns (2,)."""
@@ -71,6 +109,7 @@ class FSICoupling:
         sim,
         structure,
         mode: str = "parallel",
+        load: str = "sampled",
         n_nearest: int = 6,
         radius: float | None = None,
         weighting: str = "nearest",
@@ -82,11 +121,14 @@ class FSICoupling:
     ):
         if mode not in ("parallel", "serial", "implicit"):
             raise ValueError(f"mode must be 'parallel', 'serial' or 'implicit', got {mode!r}")
+        if load not in ("sampled", "reaction"):
+            raise ValueError(f"load must be 'sampled' or 'reaction', got {load!r}")
         if structure_substeps < 1:
             raise ValueError(f"structure_substeps must be >= 1, got {structure_substeps}")
         self.sim = sim
         self.structure = structure
         self.mode = mode
+        self.load = load
         self.substeps = structure_substeps
         self.tol, self.max_iterations, self.omega0 = tol, max_iterations, omega0
         self.iterations = 0
@@ -130,7 +172,7 @@ class FSICoupling:
         sim, st = self.sim, self.structure
         dt = sim.stable_dt()
         pts, nrm, vel = st.wet_surface()
-        self.pressure = self.probes.sample(pts, nrm)  # eq 18 at the wet points, their side
+        self.pressure = self._load(pts, nrm)
         self.force = surface_force(pts, nrm, self.pressure)
         st.apply_pressure(self.pressure)
         f_dot_v = self._power(pts, nrm, vel, self.pressure)
@@ -153,6 +195,25 @@ class FSICoupling:
         self.work += f_dot_v * dt
         return dt
 
+    def _load(self, pts: np.ndarray, nrm: np.ndarray) -> np.ndarray:
+        """Pressures at the wet points: eq 18 on their side, or the wall reaction of the
+        fluid's last step (none before its first, when the tracking starts)."""
+        if self.load == "sampled":
+            return self.probes.sample(pts, nrm)
+        sim = self.sim
+        if sim.wall_force is None:
+            self._track(pts)
+            return np.zeros(len(pts))
+        f = sim.wall_force.numpy()[:, :2].astype(np.float64)
+        on = np.any(f != 0.0, axis=1)
+        x = sim.p.x.numpy()[on, :2].astype(np.float64)
+        return reaction_pressure(pts, nrm, x, f[on])
+
+    def _track(self, pts: np.ndarray) -> None:
+        """Have the fluid keep its force on the walls that the wet points make."""
+        tol = 1e-6 * max(1.0, float(np.abs(pts).max()))
+        self.sim.track_wall_reaction(self.sim.walls.kinds_at(pts, self.sim.t, tol))
+
     def _iterate(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Strongly coupled step (see the module docstring); returns the wall shape."""
         sim, st = self.sim, self.structure
@@ -167,7 +228,7 @@ class FSICoupling:
             if k > 1:
                 sim.set_state(fluid0)
             sim.step(dt)
-            p = self.probes.sample(self._s1[0], st.wet_surface()[1])
+            p = self._load(self._s1[0], st.wet_surface()[1])
             st.set_state(struct0)
             st.apply_pressure(p)
             shape1 = self._advance_structure(dt)
@@ -203,6 +264,8 @@ class FSICoupling:
         st.update({f"structure_{k}": v for k, v in self.structure.get_state().items()})
         st.update(coupling_work=self.work, coupling_force=self.force.copy(),
                   coupling_pressure=self.pressure.copy(), coupling_unconverged=self.unconverged)
+        if self.sim.wall_force is not None:
+            st["coupling_reaction"] = self.sim.wall_force.numpy().copy()
         return st
 
     def set_state(self, state: dict) -> None:
@@ -216,6 +279,9 @@ class FSICoupling:
         self.pressure = np.asarray(state["coupling_pressure"], float)
         self.unconverged = int(state["coupling_unconverged"])
         self.sim.set_state({k[6:]: v for k, v in state.items() if k.startswith("fluid_")})
+        if "coupling_reaction" in state:
+            self._track(self._s0[0])
+            self.sim.wall_force.assign(state["coupling_reaction"])
 
     def energy(self) -> tuple[float, float]:
         return self.structure.energy()

@@ -248,3 +248,42 @@ def sph_ale_rates(
 
 
 wp.overload(sph_ale_rates, {"pair_mv": wp.array(dtype=wp.vec2)})
+
+
+@wp.kernel
+def wall_reaction(
+    offset: int,
+    nbr: wp.array(dtype=int),
+    capacity: int,
+    count: wp.array(dtype=int),
+    lower: wp.array(dtype=int),
+    first: wp.array(dtype=int),
+    n_fluid: int,
+    omega: wp.array(dtype=float),
+    gsrc: wp.array(dtype=int),
+    gkind: wp.array(dtype=int),
+    kinds: wp.array(dtype=int),
+    n_corners: int,
+    pair_mv: wp.array(dtype=Any),
+    weight: float,
+    force: wp.array(dtype=wp.vec3),
+):
+    """force[i] += weight · the force particle i exerts on the walls whose ghosts are of the
+    kinds marked in ``kinds`` (index kind + n_corners, ``ghosts.py``): the reaction of its
+    (fluid, ghost) pair terms in eq 14, +2 ω_i Σ_g ω_g p_E A_ig (their F_mv is p_E A_ig).
+    With the RK4 weights over a step's stages, the step's mean force; summed over the
+    particles and over all kinds, minus the fluid's momentum rate less gravity."""
+    i = wp.tid() + offset
+    row = i * capacity
+    low = lower[i]
+    s = pair_mv.dtype(0.0)
+    for k in range(low, count[i]):
+        j = nbr[row + k]
+        if j >= n_fluid:
+            g = j - n_fluid
+            if kinds[gkind[g] + n_corners] == 1:
+                s += omega[gsrc[g]] * pair_mv[first[i] + k - low]
+    force[i] = force[i] + weight * 2.0 * omega[i] * widen(s)
+
+
+wp.overload(wall_reaction, {"pair_mv": wp.array(dtype=wp.vec2)})

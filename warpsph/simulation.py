@@ -144,6 +144,8 @@ class Simulation:
         self.rebuilds = 0  # stages that built their lists again (the skin did not hold)
         self.v_max = 0.0  # the largest particle speed at the last Δt
         self._block_arg = arr(int, self._blocks)
+        self.wall_force = None  # per particle, on the tracked walls (track_wall_reaction)
+        self._reaction_kinds = None
         self._pair_fluxes = fluxes.pair_fluxes_kernel(
             SOLVERS[config.riemann], LIMITERS[config.limiter]
         )
@@ -176,6 +178,46 @@ class Simulation:
         scale = max(1.0, (np.prod(dims) / max(4 * self.n, 128**2)) ** (1.0 / self.cfg.dim))
         self.grid_dims = tuple(max(1, int(d / scale)) for d in dims)
         self.grid = wp.HashGrid(*self.grid_dims, device=self.device)
+
+    def track_wall_reaction(self, kinds: np.ndarray | None) -> None:
+        """From the next step on, keep in ``wall_force`` (n, vec3) the force each particle
+        exerted on the walls whose ghosts are of the kinds marked in ``kinds``
+        (``WallSet.kinds_at``), averaged over the step with the RK4 weights
+        (``fluxes.wall_reaction``); None stops."""
+        if kinds is None:
+            self._reaction_kinds = None
+            return
+        kinds = np.asarray(kinds, dtype=np.int32)
+        n_kinds = self.walls.n_pieces + self.walls.n_corners
+        if kinds.shape != (n_kinds,):
+            raise ValueError(f"kinds must mark the {n_kinds} ghost kinds, got {kinds.shape}")
+        self._reaction_kinds = wp.array(kinds, dtype=int, device=self.device)
+        if self.wall_force is None:
+            self.wall_force = wp.zeros(self.n, dtype=wp.vec3, device=self.device)
+
+    def _pair_lists(self) -> list:
+        """The neighbour lists with their pair slots, as the pair passes take them."""
+        return [self.nbr, self._capacity, self.nbr_count, self.nbr_lower, self._first]
+
+    def _add_wall_reaction(self, weight: float) -> None:
+        """wall_force += weight × the stage's reaction (after ``rates``)."""
+        self.launcher.gather(
+            fluxes.wall_reaction,
+            self.n,
+            [
+                *self._pair_lists(),
+                self.n,
+                self.p.omega,
+                self.gsrc,
+                self.gkind,
+                self._reaction_kinds,
+                self.walls.n_corners,
+                self.pair_mv,
+                weight,
+                self.wall_force,
+            ],
+            self.launcher.balance(self._first),
+        )
 
     # -- pieces of a stage ------------------------------------------------------------
     def _grow_ghosts(self, cap: int) -> None:
@@ -330,15 +372,7 @@ class Simulation:
         self.launcher.gather(
             neighbours.pair_twins,
             self.n,
-            [
-                self.nbr,
-                self._capacity,
-                self.nbr_count,
-                self.nbr_lower,
-                self._first,
-                self._lower_first,
-                self._twin,
-            ],
+            [*self._pair_lists(), self._lower_first, self._twin],
         )
 
     def rates(self, t: float, reach: float | None = None, keep_lists: bool = False) -> None:
@@ -355,14 +389,14 @@ class Simulation:
             self.build_neighbours(reach)
         p = self.p
         cfg = self.cfg
-        lists = [self.nbr, self._capacity, self.nbr_count]
+        lists = self._pair_lists()
         # slices of equal numbers of pairs: the free surface has fewer, the walls more
         bounds = self.launcher.balance(self._first)
         self.launcher.gather(
             renormalise.renormalise_gradients,
             self.n,
             [
-                *lists,
+                *lists[:3],
                 self.pts,
                 self.n,
                 p.omega,
@@ -381,7 +415,6 @@ class Simulation:
             ],
             bounds,
         )
-        lists += [self.nbr_lower, self._first]
         self.launcher.gather(
             self._pair_fluxes,
             self.n,
@@ -495,8 +528,13 @@ class Simulation:
             for dst, src in zip(self._y_n, state, strict=True):
                 wp.copy(dst, src)
         reach = self.list_reach(dt)
+        tracking = self._reaction_kinds is not None
+        if tracking:
+            self.wall_force.zero_()
         for s in range(4):
             self.rates(self.t + integrator.RK4_C[s] * dt, reach or None, s > 0 and reach > 0)
+            if tracking:
+                self._add_wall_reaction(integrator.RK4_B[s])
             last = s == 3
             self.launcher.gather(
                 integrator.rk4_stage,

@@ -219,3 +219,24 @@ class WallSet:
                 self._piece_first, self._piece_nseg, self._piece_closed, strict=True
             )
         ]
+
+    def kinds_at(self, points: np.ndarray, t: float, tol: float) -> np.ndarray:
+        """Mask (n_corners + n_pieces,) over the ghost kinds, indexed kind + n_corners
+        (``ghosts.py``: corner q is kind −1 − q, piece p kind p): 1 for the pieces with a
+        segment whose two ends lie within ``tol`` of ``points`` (k, 2) at time t, and for
+        the corners there (the walls a structure's wet surface makes, for
+        ``track_wall_reaction``)."""
+        x = self.vertices(t)[0][:, :2]
+        pts = np.asarray(points, float)
+
+        def near(idx: np.ndarray) -> np.ndarray:
+            d = np.linalg.norm(x[idx][:, None, :] - pts[None, :, :], axis=2)
+            return d.min(axis=1) <= tol
+
+        mask = np.zeros(self.n_corners + self.n_pieces, dtype=np.int32)
+        if self.n_corners:
+            mask[: self.n_corners] = near(self._corners[::-1, 1])  # kind −1 − q at n_c − 1 − q
+        for k, idx in enumerate(self._piece_vertices()):
+            on = near(idx)
+            mask[self.n_corners + k] = int(np.any(on[:-1] & on[1:]))
+        return mask
