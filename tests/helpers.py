@@ -9,9 +9,9 @@ from warpsph.particles import Particles, lattice
 from warpsph.simulation import Simulation, SPHConfig
 
 
-def build_scene(scene, **overrides):
+def build_scene(scene, threads: int = 1, **overrides):
     params = scene_params(scene, [], {**scene.QUICK, **overrides})
-    return scene.build(params, device="cpu", threads=1)
+    return scene.build(params, device="cpu", threads=threads)
 
 
 def run_to_end(case):

@@ -15,7 +15,7 @@ from scenes import elastic_wedge
 
 
 def run(**overrides):
-    case = build_scene(elastic_wedge, **overrides)
+    case = build_scene(elastic_wedge, threads=2, **overrides)  # the same to the bit on 1
     series = run_to_end(case)
     case.stepper.close()
     return series, {m.name: m for m in case.metrics(series)}
