@@ -75,6 +75,7 @@ PARAMS = {
     "constant_mass": False,  # True: the Riemann mass flux into the volumes (warpsph/fluxes.py)
     "shift": 0.0,  # particle shifting, off (warpsph/shifting.py; docs/scheme.md)
     "coupling": "parallel",
+    "fluid_steps": 1,  # fluid steps per structural step (warpsph/coupling.py)
     "load": "reaction",  # the panel's load: the water's push, or "sampled" (eq 18)
     "n_nearest": 6,
     "rigid": False,
@@ -123,7 +124,12 @@ def build(params: dict, device: str = "cpu", threads: int = 1) -> Case:
 
     sim = wedge_fluid(params, device, threads)
     coupling = FSICoupling(
-        sim, structure, mode=params["coupling"], load=params["load"], n_nearest=params["n_nearest"]
+        sim,
+        structure,
+        mode=params["coupling"],
+        load=params["load"],
+        n_nearest=params["n_nearest"],
+        fluid_steps=params["fluid_steps"],
     )
     sim.set_walls([wedge_boundary(coupling.surface_at, params)])
 

@@ -171,3 +171,21 @@ def test_reaction_load_is_what_the_fluid_felt():
     assert felt[-1] > 1e5
     assert np.allclose(applied[1:], felt[:-1], rtol=0.02)  # measured: 0.3–1.6 %
     coupling.close()
+
+
+@pytest.mark.parametrize("load", ["sampled", "reaction"])
+def test_a_structural_step_may_span_several_fluid_steps(load):
+    """The seed paper's option: one structural step over several fluid steps. The elastic
+    wedge (10 mm, small tank, to 1 ms) with 4 fluid steps per structural step takes a
+    quarter of the structural steps (the fluid a few more steps where its CFL step shrinks
+    within a span) and gives w_B within 2 % of the step-by-step run."""
+    small = {"t_end": 0.001, "tank_width": 0.9, "tank_depth": 0.45, "load": load}
+    runs = {}
+    for m in (1, 4):
+        case = build_scene(elastic_wedge, fluid_steps=m, **small)
+        series = run_to_end(case)
+        runs[m] = (series["w_B"][-1], case.stepper.structure.step, case.sim.step_count)
+        case.stepper.close()
+    (w1, s1, f1), (w4, s4, f4) = runs[1], runs[4]
+    assert s1 == f1 and abs(s4 - f1 / 4) <= 1 and f1 <= f4 < 1.05 * f1, (s1, f1, s4, f4)
+    assert w1 > 1e-3 and abs(w4 - w1) < 0.02 * w1, (w1, w4)

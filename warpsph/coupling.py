@@ -1,21 +1,24 @@
 """Fluid–structure coupling (SCHEME.md "Coupling"; eq 18), staggered as in the seed paper.
 
-Per coupled step of size Δt (the fluid's CFL step):
+Per coupled step of size Δt (the fluid's CFL step; with ``fluid_steps`` = m > 1, as the
+paper allows, m of them, one structural step spanning m fluid steps):
 
 1. the pressure at each wet-surface point of the structure is sampled from the fluid
    (``probes.PressureProbes``: mean of the N nearest particles, eq 18, of those on the
    fluid side of the surface's normal there) and handed to the
    structure, which turns it into consistent nodal loads. With ``load="reaction"``
    (beyond the paper) the load is instead the force the fluid exerted on the wet surface's
-   walls over the previous step, the reaction of the ghost pairs' momentum fluxes
+   walls over the previous (fluid) step, the reaction of the ghost pairs' momentum fluxes
    (``Simulation.track_wall_reaction``), turned into pressures at the wet points
    (``reaction_pressure``): what the structure receives is then exactly what the fluid
    felt, to the one step's lag. The two differ: on the elastic wedge before the tank's
    echo the eq-18 load is 1.47 times the fluid's momentum rate at dx = 10, 7.5 and 5 mm
    (docs/scheme.md);
-2. the structure advances over [t, t + Δt] with ``structure_substeps`` substeps, and the
-   fluid advances one RK4 step over the same interval. The wall that the ghosts mirror is
-   the wet surface, linear in time over the step:
+2. the structure advances over [t, t + Δt] with ``structure_substeps`` substeps (the
+   paper's subdivision for the structure), and the fluid advances one RK4 step over the
+   same interval, or m equal ones (more where its CFL step shrinks by over 2 % within the
+   span, ``SPAN_MARGIN``). The wall that the ghosts mirror is the wet surface, linear in
+   time over the step:
    - ``mode="parallel"`` (the paper's): the two advance at the same time, the structure in
      its own thread overlapping the Warp kernels; the fluid sees the wall extrapolated
      from the state at t with its velocity, S(t) + (τ − t) V(t);
@@ -35,11 +38,17 @@ the points), the work done on the structure W = Σ ∫ p (−n)·v ds Δt, and t
 elastic and kinetic energy.
 """
 
+import math
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 from warpsph.probes import PressureProbes
+
+# With several fluid steps per structural step the span is fixed at its start: its fluid
+# steps start at this fraction of the CFL Δt, so that a Δt that shrinks by less than 2 %
+# within the span (the wedge's grows by 0.1–0.5 % a step) costs no extra step.
+SPAN_MARGIN = 0.98
 
 
 class CouplingError(RuntimeError):
@@ -114,6 +123,7 @@ class FSICoupling:
         radius: float | None = None,
         weighting: str = "nearest",
         structure_substeps: int = 1,
+        fluid_steps: int = 1,
         tol: float = 1e-4,
         max_iterations: int = 30,
         omega0: float = 0.5,
@@ -125,11 +135,14 @@ class FSICoupling:
             raise ValueError(f"load must be 'sampled' or 'reaction', got {load!r}")
         if structure_substeps < 1:
             raise ValueError(f"structure_substeps must be >= 1, got {structure_substeps}")
+        if fluid_steps < 1:
+            raise ValueError(f"fluid_steps must be >= 1, got {fluid_steps}")
         self.sim = sim
         self.structure = structure
         self.mode = mode
         self.load = load
         self.substeps = structure_substeps
+        self.fluid_steps = fluid_steps
         self.tol, self.max_iterations, self.omega0 = tol, max_iterations, omega0
         self.iterations = 0
         self.strict = strict
@@ -141,6 +154,7 @@ class FSICoupling:
         self._s0 = self._s1 = self.shape()
         self._extrapolate = True
         self.pressure = np.zeros(len(pts))
+        self._reaction = np.zeros(len(pts))  # the reaction load of the last coupled step
         self.force = np.zeros(2)
         self.work = 0.0
 
@@ -169,10 +183,17 @@ class FSICoupling:
         return self.shape()
 
     def step(self) -> float:
+        """One coupled step over Δt, the fluid's CFL step (× ``fluid_steps`` × SPAN_MARGIN
+        where ``fluid_steps`` > 1): one structural step (of ``structure_substeps``) and the
+        fluid's steps to t + Δt (``_advance_fluid``); returns Δt."""
         sim, st = self.sim, self.structure
         dt = sim.stable_dt()
+        if self.fluid_steps > 1:
+            dt *= self.fluid_steps * SPAN_MARGIN
         pts, nrm, vel = st.wet_surface()
-        self.pressure = self._load(pts, nrm)
+        if self.load == "reaction" and sim.wall_force is None:
+            self._track(pts)
+        self.pressure = self.probes.sample(pts, nrm) if self.load == "sampled" else self._reaction
         self.force = surface_force(pts, nrm, self.pressure)
         st.apply_pressure(self.pressure)
         f_dot_v = self._power(pts, nrm, vel, self.pressure)
@@ -183,30 +204,44 @@ class FSICoupling:
         elif self._pool is not None:
             self._extrapolate = True
             future = self._pool.submit(self._advance_structure, dt)
-            sim.step(dt)
+            self._advance_fluid(dt, nrm)
             shape1 = future.result()
         else:
             shape1 = self._s1 = self._advance_structure(dt)
             self._extrapolate = False
-            sim.step(dt)
+            self._advance_fluid(dt, nrm)
         self._s0 = self._s1 = shape1
         self._t0 = self._t1 = sim.t
         self._extrapolate = True
         self.work += f_dot_v * dt
         return dt
 
-    def _load(self, pts: np.ndarray, nrm: np.ndarray) -> np.ndarray:
-        """Pressures at the wet points: eq 18 on their side, or the wall reaction of the
-        fluid's last step (none before its first, when the tracking starts)."""
-        if self.load == "sampled":
-            return self.probes.sample(pts, nrm)
+    def _advance_fluid(self, span: float, nrm: np.ndarray) -> None:
+        """The fluid to t + span: one step, or with ``fluid_steps`` > 1 equal steps of what
+        is left, as few as its CFL Δt allows at each (``fluid_steps`` where it holds). With
+        the reaction load, the force the water exerted on the wet surface over the last of
+        them, as pressures at its points (``_reaction``, the next coupled step's load: like
+        eq 18's sample, the latest the fluid has; a mean over the span would lag by half a
+        span more)."""
         sim = self.sim
-        if sim.wall_force is None:
-            self._track(pts)
-            return np.zeros(len(pts))
-        f = sim.wall_force.numpy()[:, :2].astype(np.float64)
+        t1 = sim.t + span
+        while True:
+            dt = span
+            if self.fluid_steps > 1:
+                left = t1 - sim.t
+                dt = left / max(1, math.ceil(left / sim.stable_dt() - 1e-9))
+            sim.step(dt)
+            if self.fluid_steps == 1 or sim.t >= t1 - 1e-9 * span:
+                break
+        if self.load == "reaction":
+            self._reaction = self._reaction_now(self.surface_at(sim.t)[0], nrm)
+
+    def _reaction_now(self, pts: np.ndarray, nrm: np.ndarray) -> np.ndarray:
+        """Pressures at the wet points from the force the water exerted on their walls over
+        the fluid's last step (``Simulation.wall_force``)."""
+        f = self.sim.wall_force.numpy()[:, :2].astype(np.float64)
         on = np.any(f != 0.0, axis=1)
-        x = sim.p.x.numpy()[on, :2].astype(np.float64)
+        x = self.sim.p.x.numpy()[on, :2].astype(np.float64)
         return reaction_pressure(pts, nrm, x, f[on])
 
     def _track(self, pts: np.ndarray) -> None:
@@ -227,8 +262,9 @@ class FSICoupling:
             self._extrapolate = False
             if k > 1:
                 sim.set_state(fluid0)
-            sim.step(dt)
-            p = self._load(self._s1[0], st.wet_surface()[1])
+            nrm = st.wet_surface()[1]
+            self._advance_fluid(dt, nrm)
+            p = self.probes.sample(self._s1[0], nrm) if self.load == "sampled" else self._reaction
             st.set_state(struct0)
             st.apply_pressure(p)
             shape1 = self._advance_structure(dt)
@@ -265,7 +301,7 @@ class FSICoupling:
         st.update(coupling_work=self.work, coupling_force=self.force.copy(),
                   coupling_pressure=self.pressure.copy(), coupling_unconverged=self.unconverged)
         if self.sim.wall_force is not None:
-            st["coupling_reaction"] = self.sim.wall_force.numpy().copy()
+            st["coupling_reaction"] = self._reaction.copy()
         return st
 
     def set_state(self, state: dict) -> None:
@@ -281,7 +317,7 @@ class FSICoupling:
         self.sim.set_state({k[6:]: v for k, v in state.items() if k.startswith("fluid_")})
         if "coupling_reaction" in state:
             self._track(self._s0[0])
-            self.sim.wall_force.assign(state["coupling_reaction"])
+            self._reaction = np.asarray(state["coupling_reaction"], float)
 
     def energy(self) -> tuple[float, float]:
         return self.structure.energy()
