@@ -35,9 +35,12 @@ c0 = 2000 m/s gave +11 %, +11 %, −17 % before the ghost fix of session 3, p_A 
 after it.
 
 Tank: 1.8 m × 1.5 m (half model). The far walls reflect the acoustic waves and block the
-flow; at c0 = 2000 m/s and dx = 10 mm (eq-18 load), w_B(2.0 ms) is 6.9 % higher in a 1.35 m × 1.1 m
-tank and 2.7 % higher in this one than in a 2.7 m × 2.2 m tank; w_B(1.5 ms) 2.3 % and
-0.3 %; p_A agrees to 0.1 % (tests/test_wedge_tank.py, slow).
+flow. Against a 2.7 m × 2.2 m tank (dx = 10 mm, tests/test_wedge_tank.py, slow): the
+floor's echo of the initial wave reaches the keel at 1.45 ms (2.15 ms there); until then
+the probes agree to round-off; after it w_B is 1.3 % higher to 1.8 ms and 3.4 % at 2.0 ms,
+and p_A 6–20 % higher. The validation's w_B(1.5 ms), w_B(2.0 ms) and p_A(0.3–1.0 ms) move by
+0.1 %, 3.4 % and 0 %. Probes unchanged to 2.5 ms would need about 2.6 m × 2.6 m (2.3 times
+the particles) or a non-reflecting boundary.
 
 Resolution: the default dx = 7.5 mm (48 000 particles) is the quick-start run; the paper's
 h = 2 mm is dx ≈ 1.33 mm (``--set dx=0.00133``).

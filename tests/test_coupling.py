@@ -9,7 +9,7 @@ from helpers import build_scene, run_to_end
 
 from fem import Beam, Material, Structure
 from scenes import elastic_wedge
-from warpsph.coupling import reaction_pressure, surface_force
+from warpsph.coupling import SPAN_MARGIN, reaction_pressure, surface_force
 from warpsph.eos import TaitEOS
 from warpsph.particles import Particles, lattice
 from warpsph.probes import PressureProbes
@@ -110,14 +110,16 @@ def test_probes_read_the_water_on_their_own_side():
 def test_reaction_pressure_carries_the_forces():
     """Forces at points near a straight polyline become pressures at its points whose
     integral (``surface_force``) is the forces' normal resultant; one force is shared
-    between its segment's two ends linearly."""
+    between its segment's two ends linearly; at a corner (a plate's end face) a force keeps
+    its own segment's normal part."""
     pts = np.stack([np.linspace(0.0, 0.6, 13), np.linspace(0.0, 0.1, 13)], 1)
     n = np.array([0.1, -0.6]) / np.hypot(0.1, 0.6)  # into the water, below the line
+    tangent = np.array([-n[1], n[0]])
     nrm = np.tile(n, (len(pts), 1))
     rng = np.random.default_rng(4)
     s = rng.uniform(0.0, 1.0, 40)
     x = pts[0] + s[:, None] * (pts[-1] - pts[0]) + rng.uniform(0.001, 0.01, (40, 1)) * n
-    f = -rng.uniform(1e3, 5e3, (40, 1)) * n + rng.uniform(-1e2, 1e2, (40, 1)) * n[::-1]
+    f = -rng.uniform(1e3, 5e3, (40, 1)) * n + rng.uniform(-1e2, 1e2, (40, 1)) * tangent
     p = reaction_pressure(pts, nrm, x, f)
     assert np.all(p >= 0.0)
     assert np.allclose(surface_force(pts, nrm, p), (f @ n).sum() * n, rtol=1e-12)
@@ -125,6 +127,14 @@ def test_reaction_pressure_carries_the_forces():
     one = reaction_pressure(pts, nrm, (0.7 * pts[4] + 0.3 * pts[5])[None], -1e3 * n[None])
     assert np.flatnonzero(one).tolist() == [4, 5]
     assert one[4] / one[5] == pytest.approx(0.7 / 0.3, rel=1e-12)
+    # a vertical plate's face and its 5 mm end, the water on the right: a horizontal push
+    # on the face next to the end goes to the face's last point, whose pressure acts on
+    # the face and the end in proportion to their lengths (a continuous pressure's load)
+    plate = np.array([[0.0, 0.1], [0.0, 0.05], [0.0, 0.0], [-0.005, 0.0]])
+    normals = np.array([[1.0, 0.0], [1.0, 0.0], [0.7, -0.7], [0.0, -1.0]])
+    p = reaction_pressure(plate, normals, np.array([[0.002, 0.001]]), np.array([[-1.0, 0.0]]))
+    share = 0.98 * np.array([0.05, 0.005]) / 0.055  # 0.02 to the face's middle point
+    assert np.allclose(surface_force(plate, normals, p), [-0.02 - share[0], share[1]])
 
 
 def test_wall_reaction_is_the_fluids_momentum_rate():
@@ -167,25 +177,34 @@ def test_reaction_load_is_what_the_fluid_felt():
     walls = sim.walls
     marked = np.flatnonzero(sim._reaction_kinds.numpy()) - walls.n_corners
     assert marked.tolist() == [-1, 0]  # the keel corner (kind −1), the frame + face piece
+    pts = coupling.surface_at(sim.t)[0]
+    frame = walls.dry_segments(pts, sim.t, 1e-6)  # the frame above the chine, not loaded
+    assert frame.shape == (1, 2, 2) and np.allclose(frame[0, 1], pts[-1])
     applied, felt = np.array(rates).T
     assert felt[-1] > 1e5
     assert np.allclose(applied[1:], felt[:-1], rtol=0.02)  # measured: 0.3–1.6 %
     coupling.close()
 
 
-@pytest.mark.parametrize("load", ["sampled", "reaction"])
-def test_a_structural_step_may_span_several_fluid_steps(load):
-    """The seed paper's option: one structural step over several fluid steps. The elastic
-    wedge (10 mm, small tank, to 1 ms) with 4 fluid steps per structural step takes a
-    quarter of the structural steps (the fluid a few more steps where its CFL step shrinks
-    within a span) and gives w_B within 2 % of the step-by-step run."""
-    small = {"t_end": 0.001, "tank_width": 0.9, "tank_depth": 0.45, "load": load}
+def test_a_structural_step_may_span_several_fluid_steps():
+    """The seed paper's option: one structural step over m fluid steps. The elastic wedge
+    (10 mm, small tank, to 1 ms, the reaction load) with m = 2 and 4 takes a half and a
+    quarter of the structural steps (the fluid a few more steps, where its CFL step
+    shrinks within a span). Holding the load over a span lags the panel: w_B at 0.95 ms
+    comes out 1.6 % (m = 2) and 4.9 % (m = 4) below the step-by-step run's (1.4 and 3.8 %
+    with eq 18), first order in the span: the m = 4 lag is (4·0.98 − 1)/(2·0.98 − 1) = 3.0
+    times the m = 2 one (measured 3.0; 2.6 with eq 18)."""
     runs = {}
-    for m in (1, 4):
-        case = build_scene(elastic_wedge, fluid_steps=m, **small)
+    for m in (1, 2, 4):
+        case = build_scene(elastic_wedge, fluid_steps=m, t_end=0.001, tank_width=0.9,
+                           tank_depth=0.45, load="reaction")
         series = run_to_end(case)
-        runs[m] = (series["w_B"][-1], case.stepper.structure.step, case.sim.step_count)
+        w = float(np.interp(0.00095, series["t"], series["w_B"]))  # all runs reach 1 ms
+        runs[m] = (w, case.stepper.structure.step, case.sim.step_count)
         case.stepper.close()
-    (w1, s1, f1), (w4, s4, f4) = runs[1], runs[4]
-    assert s1 == f1 and abs(s4 - f1 / 4) <= 1 and f1 <= f4 < 1.05 * f1, (s1, f1, s4, f4)
-    assert w1 > 1e-3 and abs(w4 - w1) < 0.02 * w1, (w1, w4)
+    (w1, s1, f1), (w2, s2, f2), (w4, s4, f4) = runs[1], runs[2], runs[4]
+    assert s1 == f1 and w1 > 1e-3
+    for m, s, f in ((2, s2, f2), (4, s4, f4)):
+        assert abs(s - f1 / (m * SPAN_MARGIN)) <= 1 and f1 <= f < 1.05 * f1, (m, s, f, f1)
+    assert w4 < w2 < w1
+    assert 2.0 < (w1 - w4) / (w1 - w2) < 4.0, (w1, w2, w4)

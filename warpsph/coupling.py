@@ -66,35 +66,38 @@ def segment_normals(points: np.ndarray, normals: np.ndarray) -> tuple[np.ndarray
     return length, (1.0 if side >= 0.0 else -1.0) * n_seg
 
 
+def nearest_segment(x: np.ndarray, a: np.ndarray, b: np.ndarray):
+    """For points x (k, 2), the nearest of the segments a → b (m, 2): its index, the share
+    s ∈ [0, 1] along it of the nearest point, and the distance (each (k,))."""
+    ab = b - a
+    s = np.einsum("ksd,sd->ks", x[:, None, :] - a[None], ab) / np.einsum("sd,sd->s", ab, ab)
+    s = np.clip(s, 0.0, 1.0)
+    d = np.linalg.norm(x[:, None, :] - (a[None] + s[..., None] * ab[None]), axis=2)
+    seg = np.argmin(d, axis=1)
+    k = np.arange(len(x))
+    return seg, s[k, seg], d[k, seg]
+
+
 def reaction_pressure(
     points: np.ndarray, normals: np.ndarray, x: np.ndarray, force: np.ndarray
 ) -> np.ndarray:
     """Pressures (m,) at the polyline's points that carry the forces ``force`` (k, 2) that
-    act at ``x`` (k, 2): each force goes to the two end points of the segment nearest to
-    its point, shared linearly (hat functions), and p_j = −F_j·n_j / ℓ_j, ℓ_j half the
-    length of the point's segments, n the segment normals (``segment_normals``) averaged
-    at the point. ``surface_force`` of the result is the forces' normal resultant on a
-    straight polyline; their tangential part (no shear at a free-slip wall) is dropped."""
+    act at ``x`` (k, 2): each force's part normal to the segment nearest to its point,
+    −F·n (n the segment normals, ``segment_normals``), goes to the segment's two end points,
+    shared linearly (hat functions), and p_j is their sum over ℓ_j, half the length of the
+    point's segments. ``surface_force`` of the result is the forces' normal resultant on a
+    straight polyline; at a corner each force keeps its own segment's normal part. The
+    tangential parts (no shear at a free-slip wall) are dropped."""
     length, n_seg = segment_normals(points, normals)
-    a, ab = points[:-1], np.diff(points, axis=0)
-    s = np.einsum("ksd,sd->ks", x[:, None, :] - a[None], ab) / (length * length)
-    s = np.clip(s, 0.0, 1.0)
-    d = np.linalg.norm(x[:, None, :] - (a[None] + s[..., None] * ab[None]), axis=2)
-    seg = np.argmin(d, axis=1)
-    share = s[np.arange(len(x)), seg]
-    nodal = np.zeros((len(points), 2))
-    np.add.at(nodal, seg, (1.0 - share)[:, None] * force)
-    np.add.at(nodal, seg + 1, share[:, None] * force)
+    seg, share, _ = nearest_segment(x, points[:-1], points[1:])
+    push = -np.sum(force * n_seg[seg], axis=1)
+    nodal = np.zeros(len(points))
+    np.add.at(nodal, seg, (1.0 - share) * push)
+    np.add.at(nodal, seg + 1, share * push)
     half = np.zeros(len(points))
     half[:-1] += 0.5 * length
     half[1:] += 0.5 * length
-    n_pt = np.zeros((len(points), 2))
-    n_pt[:-1] += n_seg
-    n_pt[1:] += n_seg
-    flat = np.linalg.norm(n_pt, axis=1) == 0.0  # a turn back on itself: one segment's
-    n_pt[flat] = np.vstack([n_seg, n_seg[-1:]])[flat]
-    n_pt /= np.linalg.norm(n_pt, axis=1, keepdims=True)
-    return -np.sum(nodal * n_pt, axis=1) / half
+    return nodal / half
 
 
 def surface_force(points: np.ndarray, normals: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -229,7 +232,10 @@ class FSICoupling:
             dt = span
             if self.fluid_steps > 1:
                 left = t1 - sim.t
-                dt = left / max(1, math.ceil(left / sim.stable_dt() - 1e-9))
+                n = left / sim.stable_dt()
+                # a blown-up state (NaN) takes what is left in one step: the run's checks
+                # then stop it, with their message and checkpoint
+                dt = left / max(1, math.ceil(n - 1e-9)) if math.isfinite(n) else left
             sim.step(dt)
             if self.fluid_steps == 1 or sim.t >= t1 - 1e-9 * span:
                 break
@@ -238,16 +244,29 @@ class FSICoupling:
 
     def _reaction_now(self, pts: np.ndarray, nrm: np.ndarray) -> np.ndarray:
         """Pressures at the wet points from the force the water exerted on their walls over
-        the fluid's last step (``Simulation.wall_force``)."""
-        f = self.sim.wall_force.numpy()[:, :2].astype(np.float64)
-        on = np.any(f != 0.0, axis=1)
-        x = self.sim.p.x.numpy()[on, :2].astype(np.float64)
+        the fluid's last step (``Simulation.wall_force``): of the particles nearer to the
+        wet surface than to the rigid segments of the same wall pieces
+        (``WallSet.dry_segments``)."""
+        sim = self.sim
+        f = sim.wall_force.numpy()[:, :2].astype(np.float64)
+        on = np.flatnonzero(np.any(f != 0.0, axis=1))
+        x = sim.p.x.numpy()[on, :2].astype(np.float64)
+        dry = sim.walls.dry_segments(pts, sim.t, self._tol(pts))
+        if len(dry):
+            d_wet = nearest_segment(x, pts[:-1], pts[1:])[2]
+            d_dry = nearest_segment(x, dry[:, 0], dry[:, 1])[2]
+            keep = d_wet <= d_dry
+            on, x = on[keep], x[keep]
         return reaction_pressure(pts, nrm, x, f[on])
+
+    @staticmethod
+    def _tol(pts: np.ndarray) -> float:
+        """How near a wall's vertex must be to a wet point to be one."""
+        return 1e-6 * max(1.0, float(np.abs(pts).max()))
 
     def _track(self, pts: np.ndarray) -> None:
         """Have the fluid keep its force on the walls that the wet points make."""
-        tol = 1e-6 * max(1.0, float(np.abs(pts).max()))
-        self.sim.track_wall_reaction(self.sim.walls.kinds_at(pts, self.sim.t, tol))
+        self.sim.track_wall_reaction(self.sim.walls.kinds_at(pts, self.sim.t, self._tol(pts)))
 
     def _iterate(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Strongly coupled step (see the module docstring); returns the wall shape."""

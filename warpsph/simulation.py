@@ -144,8 +144,6 @@ class Simulation:
         self.rebuilds = 0  # stages that built their lists again (the skin did not hold)
         self.v_max = 0.0  # the largest particle speed at the last Δt
         self._block_arg = arr(int, self._blocks)
-        self.wall_force = None  # per particle, on the tracked walls (track_wall_reaction)
-        self._reaction_kinds = None
         self._pair_fluxes = fluxes.pair_fluxes_kernel(
             SOLVERS[config.riemann], LIMITERS[config.limiter]
         )
@@ -166,6 +164,8 @@ class Simulation:
         hash grid to the box of the particles and walls (no two cells of it share a
         bucket)."""
         self.walls = WallSet(walls, REACH_MAX * SUPPORT * self.h, self.device)
+        self.wall_force = None  # per particle, on the tracked walls (track_wall_reaction)
+        self._reaction_kinds = None  # new walls, new ghost kinds: tracked afresh
         pts = self.p.x.numpy()
         if self.walls.n_vertices:
             pts = np.vstack([pts, self.walls.vert_x.numpy()[: self.walls.n_vertices]])
@@ -185,7 +185,7 @@ class Simulation:
         (``WallSet.kinds_at``), averaged over the step with the RK4 weights
         (``fluxes.wall_reaction``); None stops."""
         if kinds is None:
-            self._reaction_kinds = None
+            self._reaction_kinds = self.wall_force = None
             return
         kinds = np.asarray(kinds, dtype=np.int32)
         n_kinds = self.walls.n_pieces + self.walls.n_corners

@@ -220,23 +220,40 @@ class WallSet:
             )
         ]
 
+    def _piece_segments(self) -> list[np.ndarray]:
+        """Per piece, its segments as pairs of global vertex indices (m, 2)."""
+        out = []
+        for idx, closed in zip(self._piece_vertices(), self._piece_closed, strict=True):
+            ends = np.roll(idx, -1) if closed else idx[1:]
+            out.append(np.stack([idx[: len(ends)], ends], 1))
+        return out
+
+    def _wet_segments(self, points: np.ndarray, t: float, tol: float):
+        """Vertex positions (n, 2) at t and, per piece, which of its segments have both
+        ends within ``tol`` of ``points`` (k, 2)."""
+        x = self.vertices(t)[0][:, :2]
+        pts = np.asarray(points, float)
+        on = np.linalg.norm(x[:, None, :] - pts[None, :, :], axis=2).min(axis=1) <= tol
+        return x, on, [on[seg].all(axis=1) for seg in self._piece_segments()]
+
     def kinds_at(self, points: np.ndarray, t: float, tol: float) -> np.ndarray:
         """Mask (n_corners + n_pieces,) over the ghost kinds, indexed kind + n_corners
         (``ghosts.py``: corner q is kind −1 − q, piece p kind p): 1 for the pieces with a
         segment whose two ends lie within ``tol`` of ``points`` (k, 2) at time t, and for
         the corners there (the walls a structure's wet surface makes, for
         ``track_wall_reaction``)."""
-        x = self.vertices(t)[0][:, :2]
-        pts = np.asarray(points, float)
-
-        def near(idx: np.ndarray) -> np.ndarray:
-            d = np.linalg.norm(x[idx][:, None, :] - pts[None, :, :], axis=2)
-            return d.min(axis=1) <= tol
-
+        _, on, wet = self._wet_segments(points, t, tol)
         mask = np.zeros(self.n_corners + self.n_pieces, dtype=np.int32)
         if self.n_corners:
-            mask[: self.n_corners] = near(self._corners[::-1, 1])  # kind −1 − q at n_c − 1 − q
-        for k, idx in enumerate(self._piece_vertices()):
-            on = near(idx)
-            mask[self.n_corners + k] = int(np.any(on[:-1] & on[1:]))
+            mask[: self.n_corners] = on[self._corners[::-1, 1]]  # kind −1 − q at n_c − 1 − q
+        mask[self.n_corners :] = [int(w.any()) for w in wet]
         return mask
+
+    def dry_segments(self, points: np.ndarray, t: float, tol: float) -> np.ndarray:
+        """The other segments (m, 2, 2) at time t of the pieces that ``kinds_at`` marks: the
+        rigid wall a wet surface shares a piece with (the wedge's frame, the wall above the
+        gate's clamp), whose push the reaction load must leave out."""
+        x, _, wet = self._wet_segments(points, t, tol)
+        dry = [seg[~w] for seg, w in zip(self._piece_segments(), wet, strict=True) if w.any()]
+        idx = np.concatenate(dry) if dry else np.zeros((0, 2), int)
+        return x[idx]
