@@ -10,6 +10,12 @@ to about twice the static deflection of the clamped–clamped plate strip,
 and oscillates around it (shared/reference/README.md). Series ``w_mid``: mid-span deflection,
 positive downwards. The water is 15 times heavier than the plate: the explicit couplings
 are unstable through the added mass, so this scene uses the strong (implicit) coupling.
+
+Load: the water's push on the plate (``load="reaction"``, warpsph/coupling.py), as on the
+elastic wedge. The time-averaged w_mid and its first peak over the static value: +0.4 % and
+1.83 at dx = 50 mm, +0.3 % and 1.71 at 25 mm; with the paper's eq-18 sample
+(``--set load=sampled``) −1.4 % and 1.72, −0.6 % and 1.69 (outside the 15 % of the peak's
+metric at 25 mm).
 """
 
 import numpy as np
@@ -40,7 +46,7 @@ PARAMS = {
     "riemann": "acoustic",
     "limiter": "vanleer",
     "coupling": "implicit",
-    "load": "sampled",  # the plate's load: eq 18, or "reaction" (warpsph/coupling.py)
+    "load": "reaction",  # the plate's load: the water's push, or "sampled" (eq 18)
     "gravity": 9.81,
     "t_end": 0.2,
     "frame_dt": 0.01,
