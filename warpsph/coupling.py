@@ -196,7 +196,7 @@ class FSICoupling:
         pts, nrm, vel = st.wet_surface()
         if self.load == "reaction" and sim.wall_force is None:
             self._track(pts)
-        self.pressure = self.probes.sample(pts, nrm) if self.load == "sampled" else self._reaction
+        self.pressure = self._load(pts, nrm)
         self.force = surface_force(pts, nrm, self.pressure)
         st.apply_pressure(self.pressure)
         f_dot_v = self._power(pts, nrm, vel, self.pressure)
@@ -218,6 +218,11 @@ class FSICoupling:
         self._extrapolate = True
         self.work += f_dot_v * dt
         return dt
+
+    def _load(self, pts: np.ndarray, nrm: np.ndarray) -> np.ndarray:
+        """Pressures at the wet points: eq 18 now, or the reaction of the fluid's last step
+        (``_advance_fluid``)."""
+        return self.probes.sample(pts, nrm) if self.load == "sampled" else self._reaction
 
     def _advance_fluid(self, span: float, nrm: np.ndarray) -> None:
         """The fluid to t + span: one step, or with ``fluid_steps`` > 1 equal steps of what
@@ -283,7 +288,7 @@ class FSICoupling:
                 sim.set_state(fluid0)
             nrm = st.wet_surface()[1]
             self._advance_fluid(dt, nrm)
-            p = self.probes.sample(self._s1[0], nrm) if self.load == "sampled" else self._reaction
+            p = self._load(self._s1[0], nrm)
             st.set_state(struct0)
             st.apply_pressure(p)
             shape1 = self._advance_structure(dt)
