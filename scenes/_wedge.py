@@ -37,7 +37,13 @@ def wedge_fluid(params: dict, device: str, threads: int) -> Simulation:
 
 def wedge_boundary(face: Face, params: dict) -> Wall:
     """One polyline, fluid on the left: the frame down to the chine, the wet face
-    (``face(t)`` gives it keel → chine) back to the keel, the symmetry line down, the tank."""
+    (``face(t)`` gives it keel → chine) back to the keel, the symmetry line down, the tank's
+    floor and far side, absorbing (unbounded water at rest beyond them, ``walls.py``) where
+    the scene's ``far_field`` is "absorbing", else rigid walls."""
+    if params["far_field"] not in ("absorbing", "rigid"):
+        raise ValueError(
+            f"far_field must be 'absorbing' or 'rigid', got {params['far_field']!r}"
+        )
     width, depth = tank(params)
     corners = np.array([(0.0, -depth), (width, -depth), (width, FRAME_HEIGHT)])
 
@@ -48,7 +54,8 @@ def wedge_boundary(face: Face, params: dict) -> Wall:
         v = np.vstack([vel[:1], vel, np.zeros((len(corners), 2))])
         return p, v
 
-    return Wall(motion(0.0)[0], motion=motion, name="wedge+tank")
+    absorbing = (-2, -1) if params["far_field"] == "absorbing" else ()
+    return Wall(motion(0.0)[0], motion=motion, name="wedge+tank", absorbing=absorbing)
 
 
 def face_pressures(

@@ -17,8 +17,8 @@ water's momentum rate at dx = 10, 7.5 and 5 mm alike (the face's first particle 
 over-pressured, docs/scheme.md): it bent the panel 1.5 (10 mm) to 1.2 (5 mm) times as far
 as the analytical curve by 1 ms, and its w_B fell with dx without settling (+16 % to
 −20 % at 2 ms from 10 to 3.75 mm). With the reaction, at 10 / 7.5 / 5 / 3.75 mm: w_B
-−16 / −18 / −18 / −19 % at 1.5 ms and −16 / −15 / −16 / −17 % at 2.0 ms, p_A −20.3 / −18.3
-/ −17.4 / −17.2 %.
+−16.3 / −17.7 / −17.7 / −19.1 % at 1.5 ms and −18.3 / −17.8 / −18.5 / −19.1 % at 2.0 ms,
+p_A −20.3 / −18.3 / −17.4 / −17.2 %.
 
 Probes (x horizontal from the keel): w_B the panel deflection at x = 0.3 m, normal to the
 panel, positive into the wedge; p_A, p_D, p_B, p_C the pressure at x = 0, 0.15, 0.3, 0.45 m
@@ -34,13 +34,14 @@ m/s gives w_B(1.5 ms) −15 %, w_B(2.0 ms) −29 %, p_A −23 % against the anal
 c0 = 2000 m/s gave +11 %, +11 %, −17 % before the ghost fix of session 3, p_A −20.7 %
 after it.
 
-Tank: 1.8 m × 1.5 m (half model). The far walls reflect the acoustic waves and block the
-flow. Against a 2.7 m × 2.2 m tank (dx = 10 mm, tests/test_wedge_tank.py, slow): the
-floor's echo of the initial wave reaches the keel at 1.45 ms (2.15 ms there); until then
-the probes agree to round-off; after it w_B is 1.3 % higher to 1.8 ms and 3.4 % at 2.0 ms,
-and p_A 6–20 % higher. The validation's w_B(1.5 ms), w_B(2.0 ms) and p_A(0.3–1.0 ms) move by
-0.1 %, 3.4 % and 0 %. Probes unchanged to 2.5 ms would need about 2.6 m × 2.6 m (2.3 times
-the particles) or a non-reflecting boundary.
+Tank: 1.8 m × 1.5 m (half model), its floor and far side absorbing (``far_field``, a far
+field of water at rest: warpsph/walls.py, fluxes.far_field_pair), the smallest tried that
+leaves the probes as unbounded water does to 2.5 ms (tests/test_wedge_tank.py, against a
+rigid 2.9 m × 2.7 m tank whose first echo comes at 2.7 ms): at dx = 10 mm within 0.33 % in
+w_B, 0.70 % in F_y, 0.76 % (relative L2) in p_A. Smaller absorbing tanks change them (1.5 m ×
+1.25 m: F_y by 2.6 %; 1.2 m × 1.0 m: w_B by 3.7 %, F_y by 6.1 %), and so do rigid walls at
+this size (``--set far_field=rigid``): the floor's echo of the initial wave reaches the
+keel at 1.45 ms, w_B 5.7 %, F_y 7.8 % off.
 
 Resolution: the default dx = 7.5 mm (48 000 particles) is the quick-start run; the paper's
 h = 2 mm is dx ≈ 1.33 mm (``--set dx=0.00133``).
@@ -72,6 +73,7 @@ PARAMS = {
     "integrator": "hht",  # the panel's (fem.newmark): "hht" (α = 0.1), "newmark", ...
     "tank_width": 1.8,
     "tank_depth": 1.5,
+    "far_field": "absorbing",  # the tank's floor and far side: "absorbing" (walls.py) or "rigid"
     "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",

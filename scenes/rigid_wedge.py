@@ -42,6 +42,7 @@ PARAMS = {
     "panel_length": 0.6,
     "tank_width": 1.35,
     "tank_depth": 1.1,
+    "far_field": "rigid",  # the tank's floor and far side: "rigid" or "absorbing" (walls.py)
     "k_cfl": 1.0,
     "riemann": "acoustic",
     "limiter": "vanleer",

@@ -76,6 +76,7 @@ def test_tiny_scene_end_to_end(tmp_path):
         (["run", "hydrostatic", "--set", "dx=abc"], "is not a number"),
         (["run", "hydrostatic", "--set", "dx=-1"], "dx must be > 0"),
         (["run", "hydrostatic", "--device", "tpu:7"], "unknown device"),
+        (["run", "elastic-wedge", "--set", "far_field=open"], "far_field must be 'absorbing'"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(args, needle):

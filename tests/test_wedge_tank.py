@@ -1,14 +1,20 @@
-"""The elastic wedge's tank (1.8 m × 1.5 m, half model) against a 2.7 m × 2.2 m one (issue 4:
-"the smallest tank whose far boundaries do not change the probes"), at dx = 10 mm.
+"""The elastic wedge's tank (issue 4: "the smallest tank whose far boundaries do not change
+the probes before 2.5 ms"): 1.8 m × 1.5 m (half model) with an absorbing floor and far side
+(walls.py, fluxes.far_field_pair), against unbounded water, to 2.5 ms.
 
-Measured (reaction load, c0 = 2000 m/s): the initial wave's echo from the floor reaches the
-keel at 1.45 ms (2.15 ms in the larger tank). Until then the probes agree to round-off.
-After it, w_B is higher by 1.3 % to 1.8 ms and 3.4 % at 2.0 ms (4.1 % at 2.1 ms), so the
-validation's w_B(1.5 ms), w_B(2.0 ms) and p_A(0.3–1.0 ms) move by 0.1 %, 3.4 % and 0 %.
-p_A is 6–20 % higher from 1.45 ms on (0.4–1.1 MPa): the issue's "before 2.5 ms" is not met
-for the keel pressure (strict xfail); it would take a tank of about 2.6 m × 2.6 m (2.3 times
-the particles) or a non-reflecting boundary. The 0.9 m × 0.45 m tank's echoes do change w_B:
-the comparison can tell."""
+Unbounded water: a rigid 2.9 m × 2.7 m tank, whose first echo (the floor's) reaches the
+keel at 2.7 ms; the same tank with absorbing walls agrees with it to 0.02 % (10 mm).
+Deviation: max |a − b| over 0.5–2.5 ms over the reference's largest value for w_B and F_y;
+the relative L2 norm for the pressures (p_C's spray-root front arrives a sample apart).
+Measured (dx = 20 / 10 mm):
+
+- 1.8 × 1.5, absorbing: w_B 0.52 / 0.33 %, F_y 0.81 / 0.70 %, p_A 0.90 / 0.76 % (L2);
+  p_D, p_B, p_C 0.66, 0.64, 0.40 / 0.47, 0.34, 2.7 % (L2).
+- 1.5 × 1.5 and 1.5 × 1.25, absorbing (10 mm): F_y 2.0 and 2.6 %, p_A 1.1 and 1.5 %.
+- 1.2 × 1.0, absorbing: w_B 4.2 / 3.7 %, F_y 6.6 / 6.1 %, p_A 4.2 / 3.7 %: the water's
+  near field (its incompressible part) reaches the boundaries.
+- 1.8 × 1.5, rigid (the scene's tank before session 11): w_B 7.7 / 5.7 %, F_y 11.5 / 7.8 %,
+  p_A 11.0 / 6.7 %: the floor's echo of the initial wave reaches the keel at 1.45 ms."""
 
 import numpy as np
 import pytest
@@ -16,42 +22,60 @@ from helpers import build_scene, run_to_end
 
 from scenes import elastic_wedge
 
-ECHO = 1.4e-3  # s: before the floor's echo reaches the keel in the scene's tank
+T_END = 2.5e-3
+SAME_INSTANT = 1e-6  # s: samples compared where both runs took one (their steps ~7 µs)
+SMOOTH = ("w_B", "F_y")  # max deviation under 1 %
+PRESSURES = {"p_A": 0.015, "p_D": 0.04, "p_B": 0.04, "p_C": 0.04}  # relative L2 under these
 
 
-@pytest.fixture(scope="module")
-def tanks():
-    base = elastic_wedge.PARAMS
-    runs = []
-    for width, depth in ((base["tank_width"], base["tank_depth"]), (2.7, 2.2), (0.9, 0.45)):
-        case = build_scene(elastic_wedge, threads=2, tank_width=width, tank_depth=depth)
-        runs.append(run_to_end(case))
-        case.stepper.close()
-    return runs
+def run(dx: float, far_field: str, width: float, depth: float) -> dict:
+    case = build_scene(elastic_wedge, threads=2, dx=dx, t_end=T_END, far_field=far_field,
+                       tank_width=width, tank_depth=depth)
+    series = run_to_end(case)
+    case.stepper.close()
+    return series
 
 
-def deviation(a, b, name, window):
-    """max |a − b| over the window, over b's largest magnitude after 0.5 ms."""
-    n = min(len(a["t"]), len(b["t"]))
-    t = a["t"][:n]
-    scale = np.abs(b[name][:n][t > 0.5e-3]).max()
-    sel = (t > window[0]) & (t <= window[1])
-    return np.abs(a[name][:n][sel] - b[name][:n][sel]).max() / scale
+def deviations(a: dict, b: dict) -> dict[str, float]:
+    """Per probe, a's deviation from b over 0.5–2.5 ms (the module's docstring), at the
+    samples both runs took at the same instant: F_y and the pressures jump from one sample
+    to the next near the chine, and an interpolation between a's samples reads that noise
+    (F_y 1.5 % off at 2.207 ms, 10 mm, where one run stepped to 2.200 ms)."""
+    t = b["t"]
+    assert a["t"][-1] >= T_END and t[-1] >= T_END
+    k = np.clip(np.searchsorted(a["t"], t), 1, len(a["t"]) - 1)
+    k -= np.abs(a["t"][k - 1] - t) < np.abs(a["t"][k] - t)  # a's sample nearest to each of b's
+    same = np.abs(a["t"][k] - t) < SAME_INSTANT
+    sel = same & (t > 0.5e-3) & (t <= T_END)
+    assert sel.sum() > 0.8 * ((t > 0.5e-3) & (t <= T_END)).sum()  # measured 87–100 %
+    out = {}
+    for name in (*SMOOTH, *PRESSURES):
+        x, y = a[name][k[sel]], b[name][sel]
+        if name in SMOOTH:
+            out[name] = float(np.abs(x - y).max() / np.abs(y).max())
+        else:
+            out[name] = float(np.sqrt(np.mean((x - y) ** 2) / np.mean(y**2)))
+    return out
+
+
+def check_tank(dx: float) -> None:
+    p = elastic_wedge.PARAMS
+    unbounded = run(dx, "rigid", 2.9, 2.7)
+    chosen = deviations(run(dx, p["far_field"], p["tank_width"], p["tank_depth"]), unbounded)
+    for name in SMOOTH:
+        assert chosen[name] < 0.01, chosen
+    for name, tol in PRESSURES.items():
+        assert chosen[name] < tol, chosen
+    smaller = deviations(run(dx, "absorbing", 1.2, 1.0), unbounded)
+    assert smaller["w_B"] > 0.02 and smaller["F_y"] > 0.04, smaller  # the next one tried
+    reflecting = deviations(run(dx, "rigid", p["tank_width"], p["tank_depth"]), unbounded)
+    assert reflecting["w_B"] > 0.03 and reflecting["p_A"] > 0.03, reflecting
+
+
+def test_the_tank_leaves_the_probes_as_in_unbounded_water():
+    check_tank(0.02)
 
 
 @pytest.mark.slow
-def test_far_boundaries_leave_the_deflection_and_the_early_keel_pressure(tanks):
-    chosen, larger, smaller = tanks
-    t_end = chosen["t"][-1]
-    assert deviation(chosen, larger, "w_B", (0.5e-3, t_end)) < 0.05  # measured 0.041
-    assert deviation(chosen, larger, "p_A", (0.5e-3, ECHO)) < 0.01  # measured 0.000
-    assert deviation(smaller, larger, "w_B", (0.5e-3, t_end)) > 0.05  # the test can tell
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "known gap: the floor's echo reaches the keel at 1.45 ms in the 1.8 × 1.5 m tank and "
-    "raises p_A by 6–20 % (docstring)"))
-def test_far_boundaries_leave_the_keel_pressure_to_the_end(tanks):
-    chosen, larger, _ = tanks
-    assert deviation(chosen, larger, "p_A", (ECHO, chosen["t"][-1])) < 0.05
+def test_the_tank_leaves_the_probes_as_in_unbounded_water_at_10mm():
+    check_tank(0.01)

@@ -32,6 +32,10 @@ the same diffusion into the volume,
 Ṁ_i the mass rate above: dρ_i/dt is unchanged, and the momentum fluxes (F_mv) are kept,
 so mass and momentum stay conserved exactly.
 
+Absorbing boundaries (far fields, ``walls.py``): a (fluid, ghost) pair of an absorbing kind
+solves the Riemann problem against water at rest instead of the mirrored state
+(``far_field_pair``), so that the waves leave the domain.
+
 Walls hold no tension: between a particle and a ghost, p* is clipped from below at
 ``wall_p_min`` (SPHConfig, 0 Pa gauge by default; −inf turns the clip off). A ghost under
 tension pulls its source particle towards itself, across the wall: where water is sucked
@@ -65,6 +69,29 @@ from warpsph.riemann import riemann_solve
 wp.set_module_options({"enable_backward": False})
 
 
+@wp.func
+def far_field_pair(
+    solver: int,
+    rho_i: float,
+    v_i: Any,
+    e: Any,
+    a: Any,
+    eos: Tait,
+):
+    """((v_E − v_i)·2A_ig, 0) and F_mv = p* A_ig of particle i and a ghost of an absorbing
+    boundary: the Riemann problem between i's state (first order) and the far field at rest
+    (ρ0, v = 0), whose star state holds only the wave that leaves the water. Linearised,
+    p* = ½ (p_i + ρ0 c0 u_i) and u* = ½ (u_i + p_i / (ρ0 c0)) with u_i = v_i·e: an outgoing
+    plane wave (p = ρ0 c0 u) passes, p* = p_i and u* = u_i, so none reflects at normal
+    incidence (the characteristic condition, Engquist & Majda 1977; at incidence θ the
+    linear reflection is (1 − cos θ) / (1 + cos θ)). The volume follows the star velocity
+    v_E = u* e + (v_i − u_i e), as a mirrored ghost's mean velocity is the wall's; no mass
+    crosses, and the pressure is not clipped (the far field holds tension)."""
+    u_i = wp.dot(v_i, e)
+    star = riemann_solve(solver, rho_i, u_i, tait_pressure(rho_i, eos), eos.rho0, 0.0, 0.0, eos)
+    return wp.vec2(2.0 * (star[0] - u_i) * wp.dot(e, a), 0.0), star[1] * a
+
+
 @functools.cache
 def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
     """``pair_fluxes`` for one Riemann solver and one MUSCL limiter (``riemann.SOLVERS``,
@@ -92,6 +119,9 @@ def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
         gv: wp.array(dtype=wp.vec3),
         gsrc: wp.array(dtype=int),
         grefl: wp.array(dtype=Any),
+        gkind: wp.array(dtype=int),
+        kind_absorbing: wp.array(dtype=int),
+        n_corners: int,
         h: float,
         sigma: float,
         eos: Tait,
@@ -100,7 +130,9 @@ def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
         pair_mv: wp.array(dtype=Any),
     ):
         """Slot first[i] + k − lower[i] for the k-th neighbour j > i of i: ((v_j − v_i)·A_ij,
-        F_m) in ``pair_a``, F_mv in ``pair_mv``. A ghost j maps the fields of its source with R."""
+        F_m) in ``pair_a``, F_mv in ``pair_mv``. A ghost j maps the fields of its source with
+        R; one of an absorbing kind (``kind_absorbing[kind + n_corners]``) is the far field
+        (``far_field_pair``)."""
         i = wp.tid() + offset
         zero = grad_rho.dtype(0.0)
         xi = pts[i]
@@ -139,6 +171,12 @@ def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
                 gv_j = rr * gv_j * wp.transpose(rr)
             e = -dx / r
             a = 0.5 * (b_i + b_j) * kernel_grad(dx, r, h, sigma)
+            if j >= n_fluid:
+                if kind_absorbing[gkind[j - n_fluid] + n_corners] == 1:
+                    q, mv = far_field_pair(solver, rho_i, v_i, e, a, eos)
+                    pair_a[slot + k] = q
+                    pair_mv[slot + k] = mv
+                    continue
             rho_lr = reconstruct_scalar(limiter, rho_i, rho_j, gr_i, gr_j, -dx)
             v_l, v_r = reconstruct_vector(limiter, v_i, v_j, gv_i, gv_j, -dx)
             u_l = wp.dot(v_l, e)

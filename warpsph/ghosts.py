@@ -7,11 +7,14 @@ ghost is the mirror image across the nearest point x_p of the piece, with unit n
     x_G = x_i − 2 d n,  d = (x_i − x_p)·n,    R = I − 2 n nᵀ
     V_G = R V_i + 2 (V_p·n) n   ⇔   V_G,n = 2 V_p,n − V_i,n,  V_G,t = V_i,t
 
-V_p is the wall velocity at x_p. Near a concave corner between two pieces (lines 1, 2
-through the corner c) a third ghost is the double mirror x_G = c + R₂R₁(x_i − c), kept where
-it lies behind both lines (exact for right angles). Ghosts carry the source particle's
-volume, density and pressure; kernels read those through ``src`` and map vector and tensor
-fields of the source with R (∇φ_G = R ∇φ_i, B_G = R B_i Rᵀ).
+V_p is the wall velocity at x_p. The ghosts of an absorbing piece (a far-field boundary,
+``walls.py``) copy the velocity, V_G = V_i, so that the gradients see no wall there; the
+fluxes give them the far field's state (``fluxes.far_field_pair``). Near a concave corner
+between two pieces (lines 1, 2 through the corner c) a third ghost is the double mirror
+x_G = c + R₂R₁(x_i − c), kept where it lies behind both lines (exact for right angles).
+Ghosts carry the source particle's volume, density and pressure; kernels read those through
+``src`` and map vector and tensor fields of the source with R (∇φ_G = R ∇φ_i,
+B_G = R B_i Rᵀ).
 
 Ghosts are made once per RK4 step, for the particles closer to a wall than the reach of the
 step's neighbour lists (2h plus their skin, ``simulation.py``), in two passes (count, scan,
@@ -172,7 +175,7 @@ def corner_ghost(
 def ghost_of_kind(xi: wp.vec3, vi: wp.vec3, kind: int, walls: WallGeometry):
     """(d, |d|, x_G, V_G, n1, n2) of particle (x_i, V_i)'s mirror of ``kind``: across piece
     p = kind ≥ 0 (``piece_ghost``, n2 = 0), or double at corner q = −1 − kind
-    (``corner_ghost``)."""
+    (``corner_ghost``); V_G = V_i where the kind is absorbing."""
     d = float(0.0)
     near = float(0.0)
     xg = wp.vec3()
@@ -184,6 +187,8 @@ def ghost_of_kind(xi: wp.vec3, vi: wp.vec3, kind: int, walls: WallGeometry):
     else:
         d, near, xg, vg, n1, n2 = corner_ghost(xi, vi, walls.corner[-1 - kind], walls.vert_x,
                                                walls.vert_v)
+    if walls.kind_absorbing[kind + walls.n_corners] == 1:
+        vg = vi  # absorbing: the velocity copied, not mirrored
     return d, near, xg, vg, n1, n2
 
 

@@ -163,7 +163,13 @@ class Simulation:
         """Replace the walls (e.g. once a coupling that drives them exists), and size the
         hash grid to the box of the particles and walls (no two cells of it share a
         bucket)."""
-        self.walls = WallSet(walls, REACH_MAX * SUPPORT * self.h, self.device)
+        walls_set = WallSet(walls, REACH_MAX * SUPPORT * self.h, self.device)
+        if walls_set.absorbing and any(self.cfg.gravity):
+            raise ValueError(
+                f"absorbing walls hold water at rest without gravity; gravity is "
+                f"{tuple(self.cfg.gravity)}"
+            )
+        self.walls = walls_set
         self.wall_force = None  # per particle, on the tracked walls (track_wall_reaction)
         self._reaction_kinds = None  # new walls, new ghost kinds: tracked afresh
         pts = self.p.x.numpy()
@@ -431,6 +437,9 @@ class Simulation:
                 self.gv,
                 self.gsrc,
                 self.grefl,
+                self.gkind,
+                self.walls.kind_absorbing,
+                self.walls.n_corners,
                 self.h,
                 self.sigma,
                 self.eos,

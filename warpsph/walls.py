@@ -3,6 +3,9 @@
 A wall is a polyline with the fluid on its LEFT (walk the fluid domain's boundary
 counter-clockwise). It is fixed, translates with a prescribed velocity, or takes its vertices
 and vertex velocities from a callable ``motion(t) -> (points, velocities)`` (the structure).
+Some of its segments may be *absorbing*: a far-field boundary of water at rest that lets
+the acoustic waves out instead of reflecting them (``fluxes.far_field_pair``), for a tank
+that stands for unbounded water.
 
 At set-up every polyline is cut into *pieces* at its sharp concave corners (turning towards
 the fluid by more than ``corner_angle``); each cut is a *corner*. A fluid particle gets one
@@ -27,7 +30,9 @@ class WallGeometry:
     """The walls on the device (``WallSet.geometry``, read by ``ghosts.py``): per piece its
     first vertex, segment count, closedness and box (padded by the reach of a ghost); per
     corner its three vertices (before, at, after) and the box of the points within reach of
-    both its lines; the vertices' positions and velocities."""
+    both its lines; the vertices' positions and velocities; per ghost kind (index kind +
+    n_corners, ``ghosts.py``) 1 where it is absorbing (a piece of absorbing segments, or a
+    corner next to one)."""
 
     piece_first: wp.array(dtype=int)
     piece_nseg: wp.array(dtype=int)
@@ -41,17 +46,22 @@ class WallGeometry:
     n_corners: int
     vert_x: wp.array(dtype=wp.vec3)
     vert_v: wp.array(dtype=wp.vec3)
+    kind_absorbing: wp.array(dtype=int)
 
 
 @dataclass
 class Wall:
-    """A polyline wall. ``points`` (n, 2); fluid on the left of the direction of travel."""
+    """A polyline wall. ``points`` (n, 2); fluid on the left of the direction of travel.
+    ``absorbing``: the indices of its segments (k from point k to k + 1; negative from the
+    end) that are far-field boundaries, not walls; they must make whole pieces (be cut from
+    the others by concave corners)."""
 
     points: np.ndarray
     velocity: tuple[float, float] = (0.0, 0.0)
     motion: Motion | None = None
     closed: bool = False
     name: str = "wall"
+    absorbing: tuple[int, ...] = ()
 
     def __post_init__(self):
         self.points = np.asarray(self.points, dtype=float)
@@ -66,6 +76,17 @@ class Wall:
             raise ValueError(
                 f"wall {self.name!r}: degenerate segment {k} of length {lengths[k]:.3g}"
             )
+        bad = [k for k in self.absorbing if not -len(seg) <= k < len(seg)]
+        if bad:
+            raise ValueError(
+                f"wall {self.name!r}: absorbing segment {bad[0]} out of its {len(seg)} segments"
+            )
+
+    def absorbing_mask(self) -> np.ndarray:
+        """Per segment, whether it is absorbing."""
+        mask = np.zeros(len(self.points) - (0 if self.closed else 1), dtype=bool)
+        mask[list(self.absorbing)] = True
+        return mask
 
     def _ring(self, p: np.ndarray) -> np.ndarray:
         return np.vstack([p, p[:1]]) if self.closed else p
@@ -84,6 +105,17 @@ def turning(p_prev: np.ndarray, p: np.ndarray, p_next: np.ndarray) -> float:
     a = p - p_prev
     b = p_next - p
     return float(np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b))
+
+
+def piece_is_absorbing(wall: Wall, seg_absorbing: np.ndarray) -> bool:
+    """Whether a piece of ``wall`` with segments ``seg_absorbing`` (absorbing or not) is
+    absorbing: all or none of them must be."""
+    if seg_absorbing.any() and not seg_absorbing.all():
+        raise ValueError(
+            f"wall {wall.name!r}: absorbing segments {list(wall.absorbing)} share a piece with "
+            "reflecting ones; cut them apart at a concave corner"
+        )
+    return bool(seg_absorbing.any())
 
 
 def corner_boxes(x: np.ndarray, corners: np.ndarray, r: float) -> tuple[np.ndarray, np.ndarray]:
@@ -111,8 +143,11 @@ class WallSet:
         limit = np.radians(corner_angle_deg)
         vert_index: list[np.ndarray] = []  # per wall: indices of its vertices in the global array
         piece_first, piece_nseg, piece_closed, corners = [], [], [], []
+        piece_absorbing, corner_pieces = [], []
         n_vert = 0
         for w in walls:
+            seg_absorbing = w.absorbing_mask()
+            first_piece = len(piece_first)
             n = len(w.points)
             ring = list(range(n))
             cut = []
@@ -126,6 +161,7 @@ class WallSet:
                 piece_first.append(n_vert)
                 piece_nseg.append(n)
                 piece_closed.append(1)
+                piece_absorbing.append(piece_is_absorbing(w, seg_absorbing))
             else:
                 if w.closed:  # unroll from the first corner, closing vertex repeated
                     order = ring[cut[0] :] + ring[: cut[0] + 1]
@@ -138,10 +174,13 @@ class WallSet:
                     piece_first.append(n_vert + a)
                     piece_nseg.append(b - a)
                     piece_closed.append(0)
+                    piece_absorbing.append(piece_is_absorbing(w, seg_absorbing[order[a:b]]))
                 inner = cuts[1:-1] + ([len(order) - 1] if w.closed else [])
-                for c in inner:
+                n_own = len(cuts) - 1
+                for q, c in enumerate(inner):
                     nxt = 1 if (w.closed and c == len(order) - 1) else c + 1
                     corners.append((n_vert + c - 1, n_vert + c, n_vert + nxt))
+                    corner_pieces.append((first_piece + q, first_piece + (q + 1) % n_own))
             vert_index.append(np.asarray(order))
             n_vert += len(order)
         self._vert_index = vert_index
@@ -165,10 +204,18 @@ class WallSet:
         self.piece_hi = wp.zeros(max(self.n_pieces, 1), dtype=wp.vec3, device=device)
         self.corner_lo = wp.zeros(max(self.n_corners, 1), dtype=wp.vec3, device=device)
         self.corner_hi = wp.zeros(max(self.n_corners, 1), dtype=wp.vec3, device=device)
+        # per ghost kind, index kind + n_corners: corner q (kind −1 − q) then the pieces
+        absorbing_pieces = np.asarray(piece_absorbing, bool)
+        at_corner = [absorbing_pieces[list(pq)].any() for pq in corner_pieces]
+        kinds = np.asarray([*at_corner[::-1], *absorbing_pieces], np.int32)
+        self.absorbing = bool(kinds.any())
+        self.kind_absorbing = wp.array(
+            kinds if len(kinds) else np.zeros(1, np.int32), dtype=int, device=device
+        )
         self.geometry = WallGeometry()
         for name in ("piece_first", "piece_nseg", "piece_closed", "piece_lo", "piece_hi",
                      "n_pieces", "corner", "corner_lo", "corner_hi", "n_corners", "vert_x",
-                     "vert_v"):
+                     "vert_v", "kind_absorbing"):
             setattr(self.geometry, name, getattr(self, name))
         self.moving = any(w.motion is not None or any(w.velocity) for w in walls)
         self._placed = False
