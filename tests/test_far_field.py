@@ -3,7 +3,7 @@
 A plane acoustic pulse travels down a channel of free-slip walls onto its floor. Linear
 acoustics: a rigid floor reflects it whole (reflection coefficient +1); the characteristic
 far-field condition p = ρ0 c0 u_n reflects none of it at normal incidence (Engquist & Majda
-1977, Math. Comp. 31: the first-order absorbing condition, reflection (1 − cos θ)/(1 + cos θ)
+1977, Math. Comp. 31: the first-order absorbing condition, reflection (cos θ − 1)/(cos θ + 1)
 at incidence θ). Measured at dx = 5 mm, a Gaussian pulse of σ = 5 dx: +0.91 rigid (the
 pulse loses 9 % of its peak on its way), −0.023 absorbing (−0.046 at dx = 10 mm, −0.018 at
 2.5 mm with σ = 10 dx)."""
@@ -73,6 +73,27 @@ def test_absorbing_segments_must_make_whole_pieces():
     gravity = SPHConfig(dx=0.1, eos=eos, gravity=(0.0, -9.81, 0.0))
     with pytest.raises(ValueError, match="gravity"):
         Simulation(parts, [Wall(straight, absorbing=(1, 2))], gravity)
+    with pytest.raises(ValueError, match=r"'lift': its absorbing .* moves at \[0.0, 0.5\]"):
+        Simulation(parts, [Wall(straight, velocity=(0.0, 0.5), absorbing=(1, 2), name="lift")],
+                   cfg)
+
+
+def test_absorbing_ghosts_copy_the_velocity_others_mirror_it():
+    """Water moving at (0.3, −0.2) m/s over an absorbing floor, between reflecting sides:
+    the floor's ghosts (and those of its corners) carry the source's velocity, the sides'
+    the mirror image (V_G,n = −V_i,n)."""
+    sim, _ = channel("absorbing", dx=0.02)
+    sim.p.v.assign(np.tile(np.float32([0.3, -0.2, 0.0]), (sim.n, 1)))
+    sim.make_ghosts(0.0)
+    n = sim.n_ghosts
+    kinds = sim.gkind.numpy()[:n] + sim.walls.n_corners
+    absorbing = sim.walls.kind_absorbing.numpy()[kinds] == 1
+    gv = sim.gv.numpy()[:n, :2]
+    assert absorbing.any() and (~absorbing).any()
+    assert np.allclose(gv[absorbing], [0.3, -0.2])
+    side = ~absorbing & (sim.gkind.numpy()[:n] >= 0)  # single mirrors: the sides and the lid
+    mirrored = np.isclose(gv[side], [-0.3, -0.2]).all(1) | np.isclose(gv[side], [0.3, 0.2]).all(1)
+    assert mirrored.all()
 
 
 def test_the_corners_of_an_absorbing_piece_absorb():

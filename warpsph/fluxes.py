@@ -36,7 +36,7 @@ Absorbing boundaries (far fields, ``walls.py``): a (fluid, ghost) pair of an abs
 solves the Riemann problem against water at rest instead of the mirrored state
 (``far_field_pair``), so that the waves leave the domain.
 
-Walls hold no tension: between a particle and a ghost, p* is clipped from below at
+Walls hold no tension: between a particle and a reflecting ghost, p* is clipped from below at
 ``wall_p_min`` (SPHConfig, 0 Pa gauge by default; −inf turns the clip off). A ghost under
 tension pulls its source particle towards itself, across the wall: where water is sucked
 round a moving edge (the tip of the elastic gate) particles crossed the wall that way. With
@@ -84,9 +84,9 @@ def far_field_pair(
     p* = ½ (p_i + ρ0 c0 u_i) and u* = ½ (u_i + p_i / (ρ0 c0)) with u_i = v_i·e: an outgoing
     plane wave (p = ρ0 c0 u) passes, p* = p_i and u* = u_i, so none reflects at normal
     incidence (the characteristic condition, Engquist & Majda 1977; at incidence θ the
-    linear reflection is (1 − cos θ) / (1 + cos θ)). The volume follows the star velocity
-    v_E = u* e + (v_i − u_i e), as a mirrored ghost's mean velocity is the wall's; no mass
-    crosses, and the pressure is not clipped (the far field holds tension)."""
+    linear reflection is (cos θ − 1) / (cos θ + 1), a pressure release). The volume follows
+    the star velocity v_E = u* e + (v_i − u_i e), as a mirrored ghost's mean velocity is the
+    wall's; no mass crosses, and the pressure is not clipped (the far field holds tension)."""
     u_i = wp.dot(v_i, e)
     star = riemann_solve(solver, rho_i, u_i, tait_pressure(rho_i, eos), eos.rho0, 0.0, 0.0, eos)
     return wp.vec2(2.0 * (star[0] - u_i) * wp.dot(e, a), 0.0), star[1] * a

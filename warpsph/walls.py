@@ -5,7 +5,9 @@ counter-clockwise). It is fixed, translates with a prescribed velocity, or takes
 and vertex velocities from a callable ``motion(t) -> (points, velocities)`` (the structure).
 Some of its segments may be *absorbing*: a far-field boundary of water at rest that lets
 the acoustic waves out instead of reflecting them (``fluxes.far_field_pair``), for a tank
-that stands for unbounded water.
+that stands for unbounded water. The water flows out through them at the Riemann star
+velocity and no particle is removed: they suit runs of a few acoustic transits (the
+elastic wedge's rows move about 1 mm out in 2.5 ms; docs/scheme.md).
 
 At set-up every polyline is cut into *pieces* at its sharp concave corners (turning towards
 the fluid by more than ``corner_angle``); each cut is a *corner*. A fluid particle gets one
@@ -207,6 +209,10 @@ class WallSet:
         # per ghost kind, index kind + n_corners: corner q (kind −1 − q) then the pieces
         absorbing_pieces = np.asarray(piece_absorbing, bool)
         at_corner = [absorbing_pieces[list(pq)].any() for pq in corner_pieces]
+        self._absorbing_vertices = np.concatenate(
+            [idx for idx, a in zip(self._piece_vertices(), absorbing_pieces, strict=True) if a]
+            or [np.zeros(0, int)]
+        )
         kinds = np.asarray([*at_corner[::-1], *absorbing_pieces], np.int32)
         self.absorbing = bool(kinds.any())
         self.kind_absorbing = wp.array(
@@ -241,6 +247,15 @@ class WallSet:
         if self.n_vertices == 0:
             return
         x, v = self.vertices(t)
+        moving = np.linalg.norm(v[self._absorbing_vertices], axis=1) > 0.0
+        if moving.any():
+            k = int(self._absorbing_vertices[np.argmax(moving)])
+            ends = np.cumsum([len(idx) for idx in self._vert_index])
+            wall = self.walls[int(np.searchsorted(ends, k, side="right"))]
+            raise ValueError(
+                f"wall {wall.name!r}: its absorbing segments stand for water at rest, but a "
+                f"vertex of theirs moves at {v[k, :2].tolist()} m/s at t = {t:g} s"
+            )
         self.vert_x.assign(x.astype(np.float32))
         self.vert_v.assign(v.astype(np.float32))
         self.max_speed = float(np.linalg.norm(v, axis=1).max())
