@@ -6,7 +6,16 @@ far-field condition p = ρ0 c0 u_n reflects none of it at normal incidence (Engq
 1977, Math. Comp. 31: the first-order absorbing condition, reflection (cos θ − 1)/(cos θ + 1)
 at incidence θ). Measured at dx = 5 mm, a Gaussian pulse of σ = 5 dx: +0.91 rigid (the
 pulse loses 9 % of its peak on its way), −0.023 absorbing (−0.046 at dx = 10 mm, −0.018 at
-2.5 mm with σ = 10 dx)."""
+2.5 mm with σ = 10 dx).
+
+At oblique incidence, a cylindrical pulse (σ = 4 cm) from a source 0.3 m above the floor,
+its echo read at the source's height at 0 / 0.3 / 0.6 / 1.0 m from it (specular incidence
+θ = 0 / 26.6 / 45 / 59°) over the echo of a rigid floor (the direct wave subtracted, from a
+run with the floor deep below): +0.064, −0.105, −0.224, −0.380 at dx = 10 mm (+0.060,
+−0.115, −0.234, −0.385 at 5 mm) against the theory's 0, −0.056, −0.172, −0.321: the
+angular law, offset by −0.05 to −0.06 at oblique incidence. At normal incidence the sign
+follows the pulse: −0.060 with σ = 2 cm (5 mm), a cylindrical wave not quite plane at
+k r ≈ 7.5."""
 
 import numpy as np
 import pytest
@@ -58,6 +67,54 @@ def test_a_rigid_floor_reflects_the_pulse():
 
 def test_an_absorbing_floor_lets_the_pulse_out():
     assert abs(reflection("absorbing")) < 0.04  # measured −0.023
+
+
+SOURCE, HEIGHT = (0.7, 0.0), 0.3  # the oblique case's source and its height over the floor
+OFFSETS = np.array([0.0, 0.3, 0.6, 1.0])  # the probes' distances from the source, m
+
+
+def floor_echo(floor: str, depth: float, dx: float = 0.01, sigma: float = 0.04):
+    """(t, p at the probes) of a pressure pulse p = P exp(−r²/2σ²) at rest at SOURCE, in a
+    box [0, 1.95] × [−depth, 0.7] (its sides and lid far enough to stay silent until
+    1.3 m / c0), its floor ``floor``."""
+    eos = TaitEOS(c0=C0)
+    lo, hi = (0.0, SOURCE[1] - depth), (SOURCE[0] + 1.25, SOURCE[1] + 0.7)
+    x = lattice(lo, hi, dx)
+    p = 1.0e4 * np.exp(-0.5 * ((x - SOURCE) ** 2).sum(1) / sigma**2)
+    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), eos.density(p), np.zeros_like(x),
+                                 "cpu")
+    outline = [(lo[0], hi[1]), lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
+    wall = Wall(outline, absorbing=(1,) if floor == "absorbing" else ())
+    sim = Simulation(parts, [wall], SPHConfig(dx=dx, eos=eos, gravity=(0.0, 0.0, 0.0)),
+                     threads=2)
+    t, times, pressure = 0.0, [], []
+    while t < 1.3 / C0:
+        t += sim.step()
+        xy = sim.p.x.numpy()[:, :2] - SOURCE
+        at = np.abs(xy[:, 1]) < 0.75 * dx
+        row = [sim.p.p.numpy()[at & (np.abs(xy[:, 0] - d) < 0.75 * dx)].mean() for d in OFFSETS]
+        times.append(t)
+        pressure.append(row)
+    return np.array(times), np.array(pressure)
+
+
+def test_an_absorbing_floor_reflects_oblique_waves_as_the_characteristic_condition():
+    direct = floor_echo("rigid", 1.5)  # the floor's echo comes after 1.3 m / c0
+    echoes = []
+    for floor in ("rigid", "absorbing"):
+        t, p = floor_echo(floor, HEIGHT)
+        echo = []
+        for k, d in enumerate(OFFSETS):
+            arrival = np.hypot(d, 2.0 * HEIGHT) / C0
+            near = np.abs(t - arrival) < 3.0 * 0.04 / C0
+            e = (p[:, k] - np.interp(t, direct[0], direct[1][:, k]))[near]
+            echo.append(e[np.abs(e).argmax()])
+        echoes.append(np.array(echo))
+    theta = np.arctan(OFFSETS / (2.0 * HEIGHT))
+    theory = (np.cos(theta) - 1.0) / (np.cos(theta) + 1.0)
+    measured = echoes[1] / echoes[0]
+    assert np.all(echoes[0] > 0.0)
+    assert np.abs(measured - theory).max() < 0.08, (measured, theory)  # measured 0.064
 
 
 def test_absorbing_segments_must_make_whole_pieces():
