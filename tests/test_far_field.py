@@ -30,32 +30,48 @@ DEPTH, WIDTH = 1.0, 0.1
 START, PROBE = -0.3, -0.6  # the pulse's centre at t = 0 and the probed row, m
 
 
-def channel(floor: str, dx: float = 0.005, sigma: float = 0.025, amplitude: float = 1.0e4):
-    """The channel [0, 0.1] × [−1, 0] under a rigid lid, its floor ``floor``, and water
-    carrying a pulse p = P exp(−(y − y0)²/2σ²) moving down (v = −p/(ρ0 c0))."""
+def water_box(lo, hi, dx: float, p: np.ndarray, v: np.ndarray, floor: str, threads: int = 1):
+    """Water on the lattice of the box [lo, hi] at pressures p and velocities v, under a
+    rigid lid, between free-slip sides, its floor ``floor`` ("rigid" or "absorbing")."""
     eos = TaitEOS(c0=C0)
-    x = lattice([0.0, -DEPTH], [WIDTH, 0.0], dx)
+    x = lattice(lo, hi, dx)
+    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), eos.density(p), v, "cpu")
+    outline = [(lo[0], hi[1]), lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
+    wall = Wall(outline, absorbing=(1,) if floor == "absorbing" else (), name="box")
+    cfg = SPHConfig(dx=dx, eos=eos, gravity=(0.0, 0.0, 0.0))
+    return Simulation(parts, [wall], cfg, threads=threads)
+
+
+def probed(sim, t_end: float, masks) -> tuple[np.ndarray, np.ndarray]:
+    """(t, p) to t_end at every step: p the mean pressure of the particles in each of the
+    masks that ``masks(xy)`` gives for their positions."""
+    t, times, pressure = 0.0, [], []
+    while t < t_end:
+        t += sim.step()
+        p = sim.p.p.numpy()
+        times.append(t)
+        pressure.append([p[m].mean() for m in masks(sim.p.x.numpy()[:, :2])])
+    return np.array(times), np.array(pressure)
+
+
+def channel(floor: str, dx: float = 0.005, sigma: float = 0.025, amplitude: float = 1.0e4):
+    """The channel [0, 0.1] × [−1, 0], its floor ``floor``, and water carrying a pulse
+    p = P exp(−(y − y0)²/2σ²) moving down (v = −p/(ρ0 c0))."""
+    lo, hi = (0.0, -DEPTH), (WIDTH, 0.0)
+    x = lattice(lo, hi, dx)
     p = amplitude * np.exp(-0.5 * ((x[:, 1] - START) / sigma) ** 2)
     v = np.zeros_like(x)
-    v[:, 1] = -p / (eos.rho0 * C0)
-    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), eos.density(p), v, "cpu")
-    outline = [(0.0, 0.0), (0.0, -DEPTH), (WIDTH, -DEPTH), (WIDTH, 0.0), (0.0, 0.0)]
-    wall = Wall(outline, absorbing=(1,) if floor == "absorbing" else (), name="channel")
-    cfg = SPHConfig(dx=dx, eos=eos, gravity=(0.0, 0.0, 0.0))
-    return Simulation(parts, [wall], cfg), dx
+    v[:, 1] = -p / (TaitEOS().rho0 * C0)
+    return water_box(lo, hi, dx, p, v, floor), dx
 
 
 def reflection(floor: str) -> float:
     """The largest |p| at the probed row after the pulse's return from the floor, over its
     peak on the way down."""
     sim, dx = channel(floor)
-    t, times, pressure = 0.0, [], []
-    while t < 1.3 * DEPTH / C0:
-        t += sim.step()
-        row = np.abs(sim.p.x.numpy()[:, 1] - PROBE) < 0.5 * dx
-        times.append(t)
-        pressure.append(sim.p.p.numpy()[row].mean())
-    times, pressure = np.array(times), np.array(pressure)
+    times, pressure = probed(sim, 1.3 * DEPTH / C0,
+                             lambda xy: [np.abs(xy[:, 1] - PROBE) < 0.5 * dx])
+    pressure = pressure[:, 0]
     incident = pressure[times < 0.6 * DEPTH / C0].max()  # passes the probe at 3 ms
     back = pressure[times > 0.8 * DEPTH / C0]  # returns at 11 ms
     return float(back[np.abs(back).argmax()] / incident)
@@ -77,25 +93,17 @@ def floor_echo(floor: str, depth: float, dx: float = 0.01, sigma: float = 0.04):
     """(t, p at the probes) of a pressure pulse p = P exp(−r²/2σ²) at rest at SOURCE, in a
     box [0, 1.95] × [−depth, 0.7] (its sides and lid far enough to stay silent until
     1.3 m / c0), its floor ``floor``."""
-    eos = TaitEOS(c0=C0)
     lo, hi = (0.0, SOURCE[1] - depth), (SOURCE[0] + 1.25, SOURCE[1] + 0.7)
     x = lattice(lo, hi, dx)
     p = 1.0e4 * np.exp(-0.5 * ((x - SOURCE) ** 2).sum(1) / sigma**2)
-    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), eos.density(p), np.zeros_like(x),
-                                 "cpu")
-    outline = [(lo[0], hi[1]), lo, (hi[0], lo[1]), hi, (lo[0], hi[1])]
-    wall = Wall(outline, absorbing=(1,) if floor == "absorbing" else ())
-    sim = Simulation(parts, [wall], SPHConfig(dx=dx, eos=eos, gravity=(0.0, 0.0, 0.0)),
-                     threads=2)
-    t, times, pressure = 0.0, [], []
-    while t < 1.3 / C0:
-        t += sim.step()
-        xy = sim.p.x.numpy()[:, :2] - SOURCE
-        at = np.abs(xy[:, 1]) < 0.75 * dx
-        row = [sim.p.p.numpy()[at & (np.abs(xy[:, 0] - d) < 0.75 * dx)].mean() for d in OFFSETS]
-        times.append(t)
-        pressure.append(row)
-    return np.array(times), np.array(pressure)
+    sim = water_box(lo, hi, dx, p, np.zeros_like(x), floor, threads=2)
+
+    def at_probes(xy):
+        rel = xy - SOURCE
+        row = np.abs(rel[:, 1]) < 0.75 * dx
+        return [row & (np.abs(rel[:, 0] - d) < 0.75 * dx) for d in OFFSETS]
+
+    return probed(sim, 1.3 / C0, at_probes)
 
 
 def test_an_absorbing_floor_reflects_oblique_waves_as_the_characteristic_condition():

@@ -153,8 +153,10 @@ def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
                 pair_mv[slot + k] = zero
                 continue
             s = j
+            absorbing = int(0)
             if j >= n_fluid:
                 s = gsrc[j - n_fluid]
+                absorbing = kind_absorbing[gkind[j - n_fluid] + n_corners]
             rho_j = rho[s]
             v_j = narrow(v[s], zero)
             v0_j = narrow(v0[s], zero)
@@ -171,12 +173,11 @@ def pair_fluxes_kernel(solver: int, limiter: int) -> wp.Kernel:
                 gv_j = rr * gv_j * wp.transpose(rr)
             e = -dx / r
             a = 0.5 * (b_i + b_j) * kernel_grad(dx, r, h, sigma)
-            if j >= n_fluid:
-                if kind_absorbing[gkind[j - n_fluid] + n_corners] == 1:
-                    q, mv = far_field_pair(solver, rho_i, v_i, e, a, eos)
-                    pair_a[slot + k] = q
-                    pair_mv[slot + k] = mv
-                    continue
+            if absorbing == 1:
+                q, mv = far_field_pair(solver, rho_i, v_i, e, a, eos)
+                pair_a[slot + k] = q
+                pair_mv[slot + k] = mv
+                continue
             rho_lr = reconstruct_scalar(limiter, rho_i, rho_j, gr_i, gr_j, -dx)
             v_l, v_r = reconstruct_vector(limiter, v_i, v_j, gv_i, gv_j, -dx)
             u_l = wp.dot(v_l, e)

@@ -8,13 +8,13 @@ ghost is the mirror image across the nearest point x_p of the piece, with unit n
     V_G = R V_i + 2 (V_p·n) n   ⇔   V_G,n = 2 V_p,n − V_i,n,  V_G,t = V_i,t
 
 V_p is the wall velocity at x_p. The ghosts of an absorbing piece (a far-field boundary,
-``walls.py``) copy the velocity, V_G = V_i, so that the gradients see no wall there; the
-fluxes give them the far field's state (``fluxes.far_field_pair``). Near a concave corner
-between two pieces (lines 1, 2 through the corner c) a third ghost is the double mirror
-x_G = c + R₂R₁(x_i − c), kept where it lies behind both lines (exact for right angles).
-Ghosts carry the source particle's volume, density and pressure; kernels read those through
-``src`` and map vector and tensor fields of the source with R (∇φ_G = R ∇φ_i,
-B_G = R B_i Rᵀ).
+``walls.py``) copy the velocity, V_G = V_i: an even extension of ρ and v for the
+gradients (∂/∂n ≈ 0 there); the fluxes give them the far field's state
+(``fluxes.far_field_pair``). Near a concave corner between two pieces (lines 1, 2 through
+the corner c) a third ghost is the double mirror x_G = c + R₂R₁(x_i − c), kept where it
+lies behind both lines (exact for right angles). Ghosts carry the source particle's volume,
+density and pressure; kernels read those through ``src`` and map vector and tensor fields of
+the source with R (∇φ_G = R ∇φ_i, B_G = R B_i Rᵀ).
 
 Ghosts are made once per RK4 step, for the particles closer to a wall than the reach of the
 step's neighbour lists (2h plus their skin, ``simulation.py``), in two passes (count, scan,

@@ -86,7 +86,7 @@ class Wall:
 
     def absorbing_mask(self) -> np.ndarray:
         """Per segment, whether it is absorbing."""
-        mask = np.zeros(len(self.points) - (0 if self.closed else 1), dtype=bool)
+        mask = np.zeros(len(self._ring(self.points)) - 1, dtype=bool)
         mask[list(self.absorbing)] = True
         return mask
 
