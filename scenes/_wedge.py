@@ -25,6 +25,7 @@ from warpsph.app.params import POSITIVE
 
 FRAME_HEIGHT = 0.3  # the rigid frame above the chine, m
 SENSOR_SIZE = 0.005  # the paper's 5 mm pressure sensors
+MACH = 0.1  # weak compressibility: the water's largest speed over its sound speed
 
 Face = Callable[[float], tuple[np.ndarray, np.ndarray]]
 
@@ -44,6 +45,15 @@ def wedge_params(c0: float, tank_width: float, tank_depth: float, far_field: str
         "far_field": Param(far_field, "", "tank floor and far side: absorbing or rigid"),
         "n_nearest": Param(n_nearest, "", "particles a pressure probe averages over"),
     }
+
+
+def jet_sound_speed(speed: float, deadrise_deg: float) -> float:
+    """The sound speed that keeps the Mach number of the fastest water of the entry at
+    ``MACH``, rounded to 10 m/s: Wagner's jet leaves the spray root at twice the wetting
+    front's speed, 2 dc/dt with dc/dt = π V / (2 tan β) (Wagner 1932; Howison, Ockendon &
+    Wilson 1991), far above the entry speed V at a small deadrise."""
+    jet = 2.0 * wagner(speed, deadrise_deg, np.zeros(1))["c_dot"]
+    return float(round(jet / MACH, -1))
 
 
 def tank(params: dict) -> tuple[float, float]:

@@ -29,7 +29,8 @@ ONE_WAY = [Reference("w_B", DATA / f"elastic_wedge_deflection_B_one_way_{load}.c
            for load, name in (("wagner", "Wagner's"), ("similarity", "the similarity solution's"))]
 REFERENCES = ANALYTICAL + ONE_WAY
 PARAMS = {
-    **wedge.wedge_params(c0=2000.0, tank_width=1.8, tank_depth=1.5, far_field="absorbing"),
+    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0), tank_width=1.8, tank_depth=1.5,
+                         far_field="absorbing"),
     "thickness": Param(0.04, "m", "thickness of the panel"),
     **common.beam_params(E=67.5e9, nu=0.34, rho_s=2700.0, n_elements=60, section="beam"),
     "integrator": Param("hht", "", "the panel's time integrator (fem.newmark): hht, newmark"),
@@ -48,7 +49,7 @@ STUDIES = {"section": [{"section": "beam"}, {"section": "plate-strip"}],
            "modelling": [{}, {"panel_length": 0.6 * np.cos(np.radians(10.0))},
                          {"keel_height": 0.005}, {"ends": "pinned"}, {"n_nearest": 12}],
            "wall_layer": grid(shift=[0.0, 0.05], load=["reaction", "sampled"]),
-           "sound_speed": [{"c0": c0} for c0 in (1500.0, 2000.0, 3000.0, 4500.0, 6000.0)]}
+           "sound_speed": [{"c0": c0} for c0 in (1500.0, 2000.0, 3000.0, 5350.0, 10700.0)]}
 SENSORS = {"p_A": 0.0, "p_D": 0.15, "p_B": 0.3, "p_C": 0.45}  # x from the keel, m
 framing = wedge.framing  # the renders' view: the wet face close up, the tank
 
@@ -104,15 +105,17 @@ def probes(coupling: FSICoupling, dofs_b: np.ndarray, inward: np.ndarray) -> dic
 
 # --- metrics ------------------------------------------------------------------------------
 def metrics(series: dict) -> list[Metric]:
-    """w_B at 1.5 and 2.0 ms; p_A averaged over 0.3–1.0 ms; w_B's relative L2 over the run."""
+    """w_B at 1.0, 1.5 and 2.0 ms within 8 %; p_A averaged over 0.3–1.0 ms within 10 %;
+    w_B's relative L2 over the run."""
     refs = {r.series: r.load() for r in ANALYTICAL}
     (t_w, w_ref), (t_a, p_ref), t = refs["w_B"], refs["p_A"], series["t"]
     out = [Metric(f"w_B_at_{t_probe * 1e3:.1f}ms", float(np.interp(t_probe, t, series["w_B"])),
-                  float(np.interp(t_probe, t_w, w_ref)), 0.20)
-           for t_probe in (0.0015, 0.0020) if t[-1] >= t_probe]
+                  float(np.interp(t_probe, t_w, w_ref)), 0.08)
+           for t_probe in (0.0010, 0.0015, 0.0020) if t[-1] >= t_probe]
     win, ref_win = (t > 0.0003) & (t < 0.0010), (t_a > 0.0003) & (t_a < 0.0010)
-    out.append(Metric("p_A_mean_0.3_1.0ms", float(np.mean(series["p_A"][win])),
-                      float(np.mean(p_ref[ref_win])), 0.20))
+    if t[-1] >= 0.0010:
+        out.append(Metric("p_A_mean_0.3_1.0ms", float(np.mean(series["p_A"][win])),
+                          float(np.mean(p_ref[ref_win])), 0.10))
     cmp = common.rel_l2(series, ANALYTICAL[0])
     out.append(Metric("w_B_rel_L2", cmp["rel_l2"] if cmp else float("nan"), 0.0, 1.0,
                       relative=False, informative=True, note="relative L2 over the run"))

@@ -28,6 +28,8 @@ PARAMS = {
 QUICK = {"dx": 0.0075, "t_end": 0.0015}
 STUDIES = {"convergence": grid(dx=[0.0075, 0.005, 0.00375], far_field=["absorbing"],
                                c0=[1500.0, 2000.0, 3000.0]),  # unbounded water, no echo
+           "deadrise_30": grid(dx=[0.0075, 0.005], deadrise_deg=[30.0], far_field=["absorbing"],
+                               c0=[1500.0, 3000.0]),
            "wall_layer": [{"shift": 0.0}, {"shift": 0.05}]}
 N_FACE = 121  # points on the face for the force integral
 # Zhao & Faltinsen 1993 similarity solution, (Cp_max, z_max / (V t)) by deadrise (deg)

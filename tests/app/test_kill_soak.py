@@ -78,6 +78,7 @@ SOAK = {  # coarse runs of 125–170 steps, a checkpoint every few steps
     "elastic-wedge": (
         [
             "dx=0.01",
+            "c0=2000",
             "tank_width=0.9",
             "tank_depth=0.6",
             "t_end=0.0012",

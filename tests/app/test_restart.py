@@ -70,7 +70,7 @@ class Killed(BaseException):
     """Stands for SIGKILL: the runner does nothing more (but its finally)."""
 
 
-@pytest.mark.parametrize("scene,t_end", [(hydrostatic_plate, 0.02), (elastic_wedge, 0.0003)])
+@pytest.mark.parametrize("scene,t_end", [(hydrostatic_plate, 0.02), (elastic_wedge, 0.00012)])
 def test_resume_equals_continuous_coupled(scene, t_end, tmp_path):
     """Run A to t_end; run B, checkpointing at t_end/2, killed at 0.7 t_end (rows written
     after its checkpoint), resumed with another thread count: B ends as A, bit for bit."""

@@ -1,51 +1,73 @@
-"""Elastic wedge water entry (seed paper 4.1): w_B within 20 % of the analytical
-hydroelastic curve (Zhang et al. 2021, Fig. 14) at t = 1.5 and 2.0 ms; keel pressure p_A
-averaged over 0.3–1.0 ms within 20 % of the analytical average (7.26 MPa). At the scene's
-default dx = 7.5 mm in the default run (the coarsest at which p_A keeps within its
-tolerance), 5 mm with -m slow; the panel loaded with the water's push (``load="reaction"``,
-not the paper's eq-18 load, which overstates it: warpsph/fsi/coupling.py), in the tank with
-absorbing far walls (tests/scenes/test_wedge_tank.py)."""
+"""Elastic wedge water entry (seed paper 4.1) against the analytical hydroelastic curves
+(Zhang et al. 2021, Fig. 14), at the scene's sound speed (ten times Wagner's jet speed,
+``scenes._wedge.jet_sound_speed``), the panel loaded with the water's push
+(``load="reaction"``, not the paper's eq-18 load, which overstates it:
+warpsph/fsi/coupling.py), in the tank with absorbing far walls
+(tests/scenes/test_wedge_tank.py).
 
+Met: w_B within 8 % of the curve at t = 1.0, 1.5 and 2.0 ms at the quick dx = 10 mm; with
+-m slow, at 1.5 and 2.0 ms at 5 mm. Not met, kept as strict xfails that fail the suite once
+they pass: the keel pressure p_A averaged over 0.3–1.0 ms within 10 % of the analytical
+average (7.26 MPa), whose start is Wagner's keel pressure, 8 % above the exact rigid keel,
+and which the water's keel deficit lowers further (docs/scheme.md, Known limits); with
+-m slow, w_B at 1.0 ms within 8 % at 5 mm and the three resolutions (10 / 7.5 / 5 mm)
+within 3 % of each other: the force over the first half millisecond falls with dx."""
+
+from functools import cache
+
+import numpy as np
 import pytest
 from helpers import build_scene, run_to_end
 
 from scenes import elastic_wedge
 from warpsph.app.params import defaults
 
+INSTANTS = ("w_B_at_1.0ms", "w_B_at_1.5ms", "w_B_at_2.0ms")
+RESOLUTIONS = (0.01, 0.0075, 0.005)  # m
+SPREAD = 0.03  # the resolutions' w_B within 3 % of each other
 
-def run(**overrides):
-    case = build_scene(elastic_wedge, threads=2, **overrides)  # the same to the bit on 1
+
+@cache
+def run(dx: float) -> tuple[dict, dict]:
+    case = build_scene(elastic_wedge, threads=2, dx=dx,  # the same to the bit on 1
+                       t_end=defaults(elastic_wedge)["t_end"])
     series = run_to_end(case)
     case.stepper.close()
     return series, {m.name: m for m in case.metrics(series)}
 
 
-@pytest.fixture(scope="module")
-def wedge_run():
-    return run(**{k: defaults(elastic_wedge)[k] for k in ("dx", "t_end")})
-
-
-def check_deflection(series, metrics):
-    for name in ("w_B_at_1.5ms", "w_B_at_2.0ms"):
+def check_deflection(dx: float, instants=INSTANTS) -> None:
+    series, metrics = run(dx)
+    for name in instants:
         assert metrics[name].passed, metrics[name].as_dict()
     # the panel bends inwards and the fluid pushes the wedge up
     assert series["w_B"][-1] > 0.0 and series["F_y"][-1] > 0.0
 
 
-def test_deflection_against_analytical(wedge_run):
-    check_deflection(*wedge_run)
+def test_deflection_against_analytical():
+    check_deflection(elastic_wedge.QUICK["dx"])
 
 
-def check_keel_pressure(metrics):
-    assert metrics["p_A_mean_0.3_1.0ms"].passed, metrics["p_A_mean_0.3_1.0ms"].as_dict()
-
-
-def test_keel_pressure_against_analytical(wedge_run):
-    check_keel_pressure(wedge_run[1])
+@pytest.mark.xfail(strict=True, reason="keel deficit and Wagner's start: docs/scheme.md")
+def test_keel_pressure_against_analytical():
+    metric = run(elastic_wedge.QUICK["dx"])[1]["p_A_mean_0.3_1.0ms"]
+    assert metric.passed, metric.as_dict()
 
 
 @pytest.mark.slow
-def test_finer_resolution():
-    series, metrics = run(dx=0.005, t_end=defaults(elastic_wedge)["t_end"])
-    check_deflection(series, metrics)
-    check_keel_pressure(metrics)
+def test_deflection_at_5mm():
+    check_deflection(0.005, INSTANTS[1:])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the early force falls with dx: docs/scenes.md")
+def test_early_deflection_at_5mm():
+    check_deflection(0.005, INSTANTS[:1])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the early force falls with dx: docs/scenes.md")
+def test_resolutions_agree():
+    values = np.array([[run(dx)[1][name].value for name in INSTANTS] for dx in RESOLUTIONS])
+    spread = values.max(axis=0) / values.min(axis=0) - 1.0
+    assert np.all(spread < SPREAD), dict(zip(INSTANTS, spread, strict=True))

@@ -3,9 +3,13 @@ the probes before 2.5 ms"): 1.8 m × 1.5 m (half model) with an absorbing floor 
 (walls.py, fluxes.far_field_pair), against unbounded water, to 2.5 ms.
 
 Unbounded water: a rigid 2.9 m × 2.7 m tank, whose first echo (the floor's) reaches the
-keel at 2.7 ms, after the run's end. Deviation: max |a − b| over 0.5–2.5 ms over the
-reference's largest value for w_B and F_y; the relative L2 norm for the pressures (p_C's
-spray-root front arrives a sample apart). At dx = 20 mm (10 mm with -m slow):
+keel at 2.7 ms, after the run's end, at c0 = ``C0`` (at the scene's 5350 m/s it would need
+a tank 7 m deep). The absorbing boundaries' reflection (linear: (cos θ − 1)/(cos θ + 1))
+and the water's near field, which sets the tank's size, do not depend on c0; with -m slow
+the tank at the scene's c0 is checked against one twice as large. Deviation: max |a − b|
+over 0.5–2.5 ms over the reference's largest value for w_B and F_y; the relative L2 norm
+for the pressures (p_C's spray-root front arrives a sample apart). At dx = 20 mm (10 mm
+with -m slow):
 
 - the scene's tank (1.8 × 1.5, absorbing): w_B and F_y within 1 %, the pressures within
   ``PRESSURES`` (relative L2);
@@ -22,14 +26,15 @@ from scenes import elastic_wedge
 from warpsph.app.params import defaults
 
 T_END = 2.5e-3
+C0 = 2000.0  # m/s: the sound speed at which the rigid 2.9 m × 2.7 m tank is unbounded water
 SAME_INSTANT = 1e-6  # s: samples compared where both runs took one (well below their Δt)
 SMOOTH = ("w_B", "F_y")  # max deviation under 1 %
 PRESSURES = {"p_A": 0.015, "p_D": 0.04, "p_B": 0.04, "p_C": 0.04}  # relative L2 under these
 
 
-def run(dx: float, far_field: str, width: float, depth: float) -> dict:
+def run(dx: float, far_field: str, width: float, depth: float, c0: float = C0) -> dict:
     case = build_scene(elastic_wedge, threads=2, dx=dx, t_end=T_END, far_field=far_field,
-                       tank_width=width, tank_depth=depth)
+                       tank_width=width, tank_depth=depth, c0=c0)
     series = run_to_end(case)
     case.stepper.close()
     return series
@@ -57,14 +62,19 @@ def deviations(a: dict, b: dict) -> dict[str, float]:
     return out
 
 
+def assert_unchanged(dev: dict[str, float]) -> None:
+    """The deviations within the module's tolerances."""
+    for name in SMOOTH:
+        assert dev[name] < 0.01, dev
+    for name, tol in PRESSURES.items():
+        assert dev[name] < tol, dev
+
+
 def check_tank(dx: float) -> None:
     p = defaults(elastic_wedge)
     unbounded = run(dx, "rigid", 2.9, 2.7)
-    chosen = deviations(run(dx, p["far_field"], p["tank_width"], p["tank_depth"]), unbounded)
-    for name in SMOOTH:
-        assert chosen[name] < 0.01, chosen
-    for name, tol in PRESSURES.items():
-        assert chosen[name] < tol, chosen
+    assert_unchanged(deviations(run(dx, p["far_field"], p["tank_width"], p["tank_depth"]),
+                                unbounded))
     smaller = deviations(run(dx, "absorbing", 1.2, 1.0), unbounded)
     assert smaller["w_B"] > 0.02 and smaller["F_y"] > 0.04, smaller  # too small a tank
     reflecting = deviations(run(dx, "rigid", p["tank_width"], p["tank_depth"]), unbounded)
@@ -78,3 +88,13 @@ def test_the_tank_leaves_the_probes_as_in_unbounded_water():
 @pytest.mark.slow
 def test_the_tank_leaves_the_probes_as_in_unbounded_water_at_10mm():
     check_tank(0.01)
+
+
+@pytest.mark.slow
+def test_the_tank_leaves_the_probes_as_a_larger_one_at_the_scenes_sound_speed():
+    """At the scene's c0 the tank against an absorbing one twice as wide and deep, whose
+    boundaries are twice as far: the same tolerances."""
+    p = defaults(elastic_wedge)
+    chosen = run(0.02, p["far_field"], p["tank_width"], p["tank_depth"], p["c0"])
+    larger = run(0.02, p["far_field"], 2.0 * p["tank_width"], 2.0 * p["tank_depth"], p["c0"])
+    assert_unchanged(deviations(chosen, larger))

@@ -46,7 +46,8 @@ def test_load_vector_equals_pressure_integral():
 def test_rigid_structure_reproduces_rigid_wall():
     """Panel clamped at every node (rigid) against the same wedge as a prescribed rigid
     wall (the panel's wet face translating at 30 m/s): the vertical force agrees."""
-    small = {"t_end": 0.0012, "tank_width": 0.9, "tank_depth": 0.45}  # cheap; echoes alike
+    small = {"t_end": 0.0012, "tank_width": 0.9, "tank_depth": 0.45,  # cheap; echoes alike
+             "c0": 2000.0}
     coupled = build_scene(elastic_wedge, rigid=True, **small)
     s_coupled = run_to_end(coupled)
     assert np.abs(s_coupled["w_B"]).max() < 1e-9
@@ -188,15 +189,15 @@ def test_reaction_load_is_what_the_fluid_felt():
 
 def test_a_structural_step_may_span_several_fluid_steps():
     """The seed paper's option: one structural step over m fluid steps. The elastic wedge
-    (10 mm, small tank, to 1 ms, the reaction load) with m = 2 and 4 takes a half and a
-    quarter of the structural steps (the fluid a few more steps, where its CFL step
-    shrinks within a span). Holding the load over a span lags the panel: w_B at 0.95 ms
+    (10 mm, small tank, c0 = 2000 m/s, to 1 ms, the reaction load) with m = 2 and 4 takes
+    a half and a quarter of the structural steps (the fluid a few more steps, where its CFL
+    step shrinks within a span). Holding the load over a span lags the panel: w_B at 0.95 ms
     comes out below the step-by-step run's, first order in the span: the m = 4 lag is
     (4·0.98 − 1)/(2·0.98 − 1) = 3.0 times the m = 2 one, checked between 2 and 4."""
     runs = {}
     for m in (1, 2, 4):
         case = build_scene(elastic_wedge, fluid_steps=m, t_end=0.001, tank_width=0.9,
-                           tank_depth=0.45, load="reaction")
+                           tank_depth=0.45, load="reaction", c0=2000.0)
         series = run_to_end(case)
         w = float(np.interp(0.00095, series["t"], series["w_B"]))  # all runs reach 1 ms
         runs[m] = (w, case.stepper.structure.step, case.sim.step_count)
