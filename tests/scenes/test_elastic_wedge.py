@@ -20,17 +20,16 @@ import pytest
 from helpers import build_scene, run_to_end
 
 from scenes import elastic_wedge
-from warpsph.app.params import defaults
 
 INSTANTS = ("w_B_at_1.0ms", "w_B_at_1.5ms", "w_B_at_2.0ms")
 RESOLUTIONS = (0.01, 0.0075, 0.005)  # m
 SPREAD = 0.03  # the resolutions' w_B within 3 % of each other
+T_END = 0.00201  # s: the last instant judged, the scene's run to there
 
 
 @cache
 def run(dx: float) -> tuple[dict, dict]:
-    case = build_scene(elastic_wedge, threads=2, dx=dx,  # the same to the bit on 1
-                       t_end=defaults(elastic_wedge)["t_end"])
+    case = build_scene(elastic_wedge, threads=2, dx=dx, t_end=T_END)  # the same on 1 thread
     series = run_to_end(case)
     case.stepper.close()
     return series, {m.name: m for m in case.metrics(series)}

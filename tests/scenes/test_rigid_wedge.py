@@ -11,21 +11,43 @@ along the face carries an excess pressure, docs/scheme.md). 30° deadrise: the f
 15 % of the similarity solution, and the peak pressure coefficient within 25 % of Zhao &
 Faltinsen's Cp_max = 6.927 (at 10° the peak, Cp_max = 77.85, is a few mm wide and needs a
 finer resolution). The keel pressure at 10° within 8 % of the similarity solution's in the
-nearly incompressible limit (c0 = 4000 m/s, coarse: dx = 15 mm)."""
+nearly incompressible limit (c0 = 4000 m/s, coarse: dx = 15 mm).
 
+The impact-load targets, at the same runs: F_y and the keel pressure within 5 % of the
+similarity solution at every output instant from V t = 3 dx, Cp_max within 10 % and its
+height within 5 % of Zhao & Faltinsen's. Met: the 10° peak's height. Not met, kept as strict
+xfails that fail the suite once they pass: the others, at both deadrises (the face's wall
+layer and the spray root, docs/scheme.md, Known limits)."""
+
+from functools import cache
+
+import pytest
 from helpers import build_scene, run_to_end
 
 from scenes import rigid_wedge
 
+TARGETS = {  # the relative tolerance of each target
+    "F_y_worst_over_similarity": 0.05,
+    "p_A_worst_over_similarity": 0.05,
+    "cp_max_over_zhao_faltinsen": 0.10,
+    "z_peak_over_zhao_faltinsen": 0.05,
+}
 
+
+@cache
 def metrics_of(**overrides) -> dict:
     case = build_scene(rigid_wedge, **overrides)
     series = run_to_end(case)
     return {m.name: m for m in case.metrics(series)}
 
 
+def check_target(deadrise_deg: float, name: str) -> None:
+    metric = metrics_of(deadrise_deg=deadrise_deg)[name]
+    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
+
+
 def test_rigid_wedge_force_against_the_similarity_solution():
-    metrics = metrics_of()
+    metrics = metrics_of(deadrise_deg=10.0)
     for name in ("F_y_over_similarity", "z_peak_over_zhao_faltinsen"):
         assert metrics[name].passed, metrics[name].as_dict()
     assert 0.01 < metrics["rho_dev_max"].value < 0.05
@@ -50,3 +72,17 @@ def test_keel_pressure_tends_to_the_similarity_solution_as_c0_grows():
     keel = metrics["p_A_over_similarity"]
     assert abs(keel.value - 1.0) < 0.08, keel.as_dict()
     assert metrics["rho_dev_max"].value < 0.01, metrics["rho_dev_max"].as_dict()
+
+
+def test_peak_height_target_at_10_degrees():
+    check_target(10.0, "z_peak_over_zhao_faltinsen")
+
+
+@pytest.mark.xfail(strict=True, reason="the wall layer and the spray root: docs/scheme.md")
+@pytest.mark.parametrize(
+    "deadrise_deg,name",
+    [(10.0, name) for name in TARGETS if name != "z_peak_over_zhao_faltinsen"]
+    + [(30.0, name) for name in TARGETS],
+)
+def test_impact_load_target(deadrise_deg, name):
+    check_target(deadrise_deg, name)
