@@ -142,7 +142,7 @@ def test_mpi_missing_exits_2_with_the_install_line(tmp_path):
     assert 'pip install -e ".[mpi]"' in done.stderr
 
 
-WEDGE = ["dx=0.01"]
+WEDGE = ["dx=0.01", "c0=2000"]  # 30 steps of about 7 µs: 0.2 ms of entry, the sensors wet
 WEDGE_STEPS = 30
 SENSORS = ("p_A", "p_B", "p_C", "p_D")
 SENSOR_TOLERANCE = 1e-3  # of the range: see test_elastic_wedge_matches_one_rank
