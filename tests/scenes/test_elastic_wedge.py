@@ -5,13 +5,15 @@
 warpsph/fsi/coupling.py), in the tank with absorbing far walls
 (tests/scenes/test_wedge_tank.py).
 
-Met: w_B within 8 % of the curve at t = 1.0, 1.5 and 2.0 ms at the quick dx = 10 mm; with
--m slow, at 1.5 and 2.0 ms at 5 mm. Not met, kept as strict xfails that fail the suite once
-they pass: the keel pressure p_A averaged over 0.3–1.0 ms within 10 % of the analytical
-average (7.26 MPa), whose start is Wagner's keel pressure, 8 % above the exact rigid keel,
-and which the water's keel deficit lowers further (docs/scheme.md, Known limits); with
--m slow, w_B at 1.0 ms within 8 % at 5 mm and the three resolutions (10 / 7.5 / 5 mm)
-within 3 % of each other: the force over the first half millisecond falls with dx."""
+Met: w_B within 8 % of the curve at t = 1.5 and 2.0 ms at the quick dx = 10 mm and, with
+-m slow, at 5 mm. At 1.0 ms the 10 mm run lies within 8 % only through the first contact's
+excess force, which falls with dx, so 1.0 ms is judged at 5 mm alone. Not met, kept as
+strict xfails that fail the suite once they pass: the keel pressure p_A averaged over
+0.3–1.0 ms within 10 % of the analytical average (7.26 MPa), whose start is Wagner's keel
+pressure, 8 % above the exact rigid keel, and which the water's keel deficit lowers further
+(docs/scheme.md, Known limits); with -m slow, w_B at 1.0 ms within 8 % at 5 mm and the
+three resolutions (10 / 7.5 / 5 mm) within 3 % of each other: the force over the first
+half millisecond falls with dx."""
 
 from functools import cache
 
@@ -44,7 +46,7 @@ def check_deflection(dx: float, instants=INSTANTS) -> None:
 
 
 def test_deflection_against_analytical():
-    check_deflection(elastic_wedge.QUICK["dx"])
+    check_deflection(elastic_wedge.QUICK["dx"], INSTANTS[1:])
 
 
 @pytest.mark.xfail(strict=True, reason="keel deficit and Wagner's start: docs/scheme.md")
