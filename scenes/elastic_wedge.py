@@ -49,7 +49,8 @@ STUDIES = {"section": [{"section": "beam"}, {"section": "plate-strip"}],
            "modelling": [{}, {"panel_length": 0.6 * np.cos(np.radians(10.0))},
                          {"keel_height": 0.005}, {"ends": "pinned"}, {"n_nearest": 12}],
            "wall_layer": grid(shift=[0.0, 0.05], load=["reaction", "sampled"]),
-           "sound_speed": [{"c0": c0} for c0 in (1500.0, 2000.0, 3000.0, 5350.0, 10700.0)]}
+           "sound_speed": [{"c0": c0} for c0 in (1500.0, 2000.0, 3000.0, PARAMS["c0"].default,
+                                                  2.0 * PARAMS["c0"].default)]}
 SENSORS = {"p_A": 0.0, "p_D": 0.15, "p_B": 0.3, "p_C": 0.45}  # x from the keel, m
 framing = wedge.framing  # the renders' view: the wet face close up, the tank
 

@@ -37,7 +37,7 @@ def run(dx: float) -> tuple[dict, dict]:
     return series, {m.name: m for m in case.metrics(series)}
 
 
-def check_deflection(dx: float, instants=INSTANTS) -> None:
+def check_deflection(dx: float, instants: tuple[str, ...]) -> None:
     series, metrics = run(dx)
     for name in instants:
         assert metrics[name].passed, metrics[name].as_dict()
