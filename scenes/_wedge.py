@@ -110,11 +110,11 @@ def wedge_boundary(face: Face, params: dict) -> Wall:
 
 
 def face_pressures(
-    probes: PressureProbes, face_pts: np.ndarray, sensors: dict[str, float]
+    probes: PressureProbes, face_pts: np.ndarray, normals: np.ndarray, sensors: dict[str, float]
 ) -> tuple[np.ndarray, dict[str, float]]:
-    """Pressures at the face points and, per sensor, the mean over a 5 mm sensor centred at
-    horizontal distance x from the keel (clipped at the keel), at three points of the face;
-    eq 18 at every point, in one sampling."""
+    """Pressures at the face points (``normals`` into the water) and, per sensor, the mean
+    over a 5 mm sensor centred at horizontal distance x from the keel (clipped at the keel),
+    at three points of the face; eq 18 at every wet point, in one sampling."""
     rel = face_pts[:, 0] - face_pts[0, 0]
     s = np.concatenate(
         [
@@ -123,7 +123,9 @@ def face_pressures(
         ]
     )
     on_face = np.stack([np.interp(s, rel, face_pts[:, k]) for k in (0, 1)], 1)
-    p = probes.sample(np.vstack([face_pts, on_face]))
+    n_on_face = np.stack([np.interp(s, rel, normals[:, k]) for k in (0, 1)], 1)
+    n_on_face /= np.linalg.norm(n_on_face, axis=1, keepdims=True)
+    p = probes.sample(np.vstack([face_pts, on_face]), np.vstack([normals, n_on_face]))
     means = p[len(face_pts) :].reshape(len(sensors), 3).mean(axis=1)
     return p[: len(face_pts)], {name: float(v) for name, v in zip(sensors, means, strict=True)}
 
@@ -133,7 +135,7 @@ def face_load(
 ) -> tuple[np.ndarray, float, dict[str, float]]:
     """The pressures at the face points, the vertical force per unit span of the whole wedge
     (twice the half model's) and the sensors' pressures (``face_pressures``)."""
-    p_face, p_sensors = face_pressures(probes, pts, sensors)
+    p_face, p_sensors = face_pressures(probes, pts, normals, sensors)
     return p_face, 2.0 * float(surface_force(pts, normals, p_face)[1]), p_sensors
 
 

@@ -108,6 +108,25 @@ def test_probes_read_the_water_on_their_own_side():
     assert probes.sample(wet_face, np.array([[0.0, -1.0]]))[0] == pytest.approx(p_water, rel=1e-5)
 
 
+def test_a_wall_point_is_dry_beyond_the_water_s_edge():
+    """Water on a floor (y = 0) for x in [0, 0.04], its edge a free surface at x = 0 (the
+    particles' cells end there): floor points read the water's pressure where the water,
+    with its mirror, fills half the kernel's support or more (x > 0), and 0 beyond the edge
+    (x < 0), though the edge's particles lie within the sampling radius 2h of them."""
+    dx = 0.002
+    x = lattice([0.0, 0.0], [0.04, 0.02], dx)
+    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), np.full(len(x), 1001.0),
+                                 np.zeros_like(x), "cpu")
+    sim = Simulation(parts, [], SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, 0, 0)))
+    probes = PressureProbes(sim, n_nearest=6)
+    p_water = float(sim.p.p.numpy()[0])
+    h = sim.h
+    floor = np.array([[-1.5 * h, 0.0], [-0.5 * h, 0.0], [0.5 * h, 0.0], [0.02, 0.0]])
+    up = np.tile([0.0, 1.0], (len(floor), 1))
+    assert np.all(probes.sample(floor) > 0.0)  # all of them within 2h of the water
+    assert probes.sample(floor, up) == pytest.approx([0.0, 0.0, p_water, p_water], rel=1e-5)
+
+
 def test_reaction_pressure_carries_the_forces():
     """Forces at points near a straight polyline become pressures at its points whose
     integral (``surface_force``) is the forces' normal resultant; one force is shared

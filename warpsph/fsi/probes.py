@@ -4,9 +4,23 @@ nearest to each point within a distance r,
     P(x_k) = (1/N) Σ_{i=1..N} P_i,
 
 or, as an option, the kernel-weighted (Shepard) mean Σ W_ik P_i / Σ W_ik over the particles
-within r. Points with no particle within r read 0 (dry). Points on a wall may come with the
-wall's normals: then only the particles on the normal's side count (a face of a thin plate
-does not read the water on its other face). The probes keep their own hash
+within r. Points with no particle within r read 0 (dry).
+
+Points on a wall come with the wall's normals. Only the particles on the normal's side
+count (a face of a thin plate does not read the water on its other face), and a point is
+wet only where the water, completed by its mirror image across the wall (the ghosts), fills
+at least half of the kernel's support:
+
+    C_k = 2 Σ_i ω_i W(x_i − x_k) ≥ 1/2,
+
+the level set C = 1/2 that marks the free surface in the bulk, so that the wet face ends
+where the water's free surface meets the wall. Elsewhere the point is dry and reads 0: the
+N nearest particles of a point up to r = 2h beyond the contact line are the water's edge,
+and their pressure read there would spread the load over face the water does not touch (in
+a wedge entry the spray root's peak, 2h beyond the wetted length). At a concave corner of
+the wall one mirror fills less than the ghosts of both pieces do (at a 10° wedge's keel
+C_k ≈ 2 · 100°/360° = 0.56 in the half model), so a wet corner stays wet. The sums reach 2h
+whatever r (``reach``). The probes keep their own hash
 grid of the fluid particles, built at each sampling, so that a sample depends only on the
 current positions (a restarted run samples exactly as the uninterrupted one). On several
 MPI ranks every rank samples, the same, from the particles of all ranks near the points
@@ -17,9 +31,10 @@ import numpy as np
 import warp as wp
 
 from warpsph.sph.dimension import storage3
-from warpsph.sph.kernels import kernel_w
+from warpsph.sph.kernels import SUPPORT, kernel_w
 
 MAX_NEAREST = 16
+WET_FILL = wp.constant(0.5)  # the wall point is wet where C_k reaches this (see above)
 vec_nearest = wp.types.vector(length=MAX_NEAREST, dtype=float)
 WEIGHTINGS = {"nearest": 0, "kernel": 1}
 
@@ -29,10 +44,12 @@ def sample_pressure(
     grid: wp.uint64,
     x: wp.array(dtype=wp.vec3),
     p: wp.array(dtype=float),
+    omega: wp.array(dtype=float),
     points: wp.array(dtype=wp.vec3),
     normals: wp.array(dtype=wp.vec3),
-    sided: int,
+    on_wall: int,
     radius: float,
+    reach: float,
     n_nearest: int,
     weighting: int,
     h: float,
@@ -49,15 +66,17 @@ def sample_pressure(
     found = int(0)
     wsum = float(0.0)
     psum = float(0.0)
-    query = wp.hash_grid_query(grid, xk, radius)
+    fill = float(0.0)
+    query = wp.hash_grid_query(grid, xk, reach)
     j = int(0)
     while wp.hash_grid_query_next(query, j):
         r = wp.length(x[j] - xk)
-        if r >= radius:
-            continue
-        if sided == 1:
+        if on_wall == 1:
             if wp.dot(x[j] - xk, normals[k]) < 0.0:
                 continue
+            fill += 2.0 * omega[j] * kernel_w(r, h, sigma)
+        if r >= radius:
+            continue
         found += 1
         if weighting == 1:
             w = kernel_w(r, h, sigma)
@@ -82,6 +101,8 @@ def sample_pressure(
             value += pres[a]
         if m > 0:
             value = value / float(m)
+    if on_wall == 1 and fill < WET_FILL:
+        value = 0.0
     out[k] = value
     count[k] = found
 
@@ -114,18 +135,20 @@ class PressureProbes:
             self._n = n
 
     def sample(self, points: np.ndarray, normals: np.ndarray | None = None) -> np.ndarray:
-        """Pressures (k,) at points (k, 2|3), from the particles on the side of ``normals``
-        (k, 2|3) where given; also sets ``self.counts`` (the particles that counted)."""
+        """Pressures (k,) at points (k, 2|3); points on a wall come with its ``normals``
+        (k, 2|3) into the water, and read the particles on that side where the face is wet
+        (see the module docstring). Also sets ``self.counts`` (the particles that counted)."""
         pts = storage3(points)
         self._buffers(len(pts))
         self._points.assign(pts)
         if normals is not None:
             self._normals.assign(storage3(normals))
         s = self.sim
-        x, p = s.p.x, s.p.p
+        x, p, omega = s.p.x, s.p.p, s.p.omega
+        reach = max(self.radius, SUPPORT * s.h)
         if s.domain is not None:
-            x, p = s.domain.particles_near(pts, self.radius, ("x", "p"))
-        self._grid.build(x, self.radius)
+            x, p, omega = s.domain.particles_near(pts, reach, ("x", "p", "omega"))
+        self._grid.build(x, reach)
         wp.launch(
             sample_pressure,
             dim=len(pts),
@@ -134,10 +157,12 @@ class PressureProbes:
                 self._grid.id,
                 x,
                 p,
+                omega,
                 self._points,
                 self._normals,
                 int(normals is not None),
                 self.radius,
+                reach,
                 self.n_nearest,
                 self.weighting,
                 s.h,
