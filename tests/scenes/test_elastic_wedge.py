@@ -1,8 +1,8 @@
 """Elastic wedge water entry (seed paper 4.1) against the analytical hydroelastic curves
 (Zhang et al. 2021, Fig. 14), at the scene's sound speed (ten times Wagner's jet speed,
 ``scenes._wedge.jet_sound_speed``), the panel loaded with the water's push
-(``load="reaction"``, not the paper's eq-18 load, which overstates it:
-warpsph/fsi/coupling.py), in the tank with absorbing far walls
+(``load="reaction"``, not the paper's eq-18 load, which the unshifted face's first
+particle row raises: docs/scheme.md), in the tank with absorbing far walls
 (tests/scenes/test_wedge_tank.py).
 
 Met: w_B within 8 % of the curve at t = 1.5 and 2.0 ms at the quick dx = 10 mm and, with

@@ -5,15 +5,15 @@ paper allows, m of them, one structural step spanning m fluid steps):
 
 1. the pressure at each wet-surface point of the structure is sampled from the fluid
    (``probes.PressureProbes``: mean of the N nearest particles, eq 18, of those on the
-   fluid side of the surface's normal there) and handed to the
+   fluid side of the surface's normal there, 0 where the surface is dry) and handed to the
    structure, which turns it into consistent nodal loads. With ``load="reaction"``
    (beyond the paper) the load is instead the force the fluid exerted on the wet surface's
    walls over the previous (fluid) step, the reaction of the ghost pairs' momentum fluxes
    (``Simulation.track_wall_reaction``), turned into pressures at the wet points
    (``reaction_pressure``): what the structure receives is then exactly what the fluid
-   felt, to the one step's lag. The two differ: on the elastic wedge before the tank's
-   echo the eq-18 load is about 1.5 times the fluid's momentum rate, whatever the resolution
-   (docs/scheme.md);
+   felt, to the one step's lag. The two differ where the particles' pressures next to the
+   wall are not its push: an over-pressured first row, a spray root (docs/scheme.md, Known
+   limits);
 2. the structure advances over [t, t + Δt] with ``structure_substeps`` substeps (the
    paper's subdivision for the structure), and the fluid advances one RK4 step over the
    same interval, or m equal ones (more where its CFL step shrinks by over 2 % within the

@@ -13,15 +13,15 @@ at least half of the kernel's support:
 
     C_k = 2 Σ_i ω_i W(x_i − x_k) ≥ 1/2,
 
-the level set C = 1/2 that marks the free surface in the bulk, so that the wet face ends
-where the water's free surface meets the wall. Elsewhere the point is dry and reads 0: the
-N nearest particles of a point up to r = 2h beyond the contact line are the water's edge,
-and their pressure read there would spread the load over face the water does not touch (in
-a wedge entry the spray root's peak, 2h beyond the wetted length). At a concave corner of
-the wall one mirror fills less than the ghosts of both pieces do (at a 10° wedge's keel
-C_k ≈ 2 · 100°/360° = 0.56 in the half model), so a wet corner stays wet. The sums reach 2h
-whatever r (``reach``). The probes keep their own hash
-grid of the fluid particles, built at each sampling, so that a sample depends only on the
+the level set of C = Σ ω W on which a flat free surface lies (half the support full), so
+that the wet face ends where the water's free surface meets the wall. Elsewhere the point
+is dry and reads 0: the N nearest particles of a point up to r = 2h beyond the contact line
+are the water's edge, and their pressure read there would spread the load over face the
+water does not touch (in a wedge entry the spray root's peak, 2h beyond the wetted length).
+At a concave corner of the wall one mirror fills less than the ghosts of both pieces do (at
+a 10° wedge's keel C_k ≈ 2 · 100°/360° = 0.56 in the half model), so a wet corner stays
+wet. The sums reach 2h whatever r (``reach``). The probes keep their own hash grid of the
+fluid particles, built at each sampling, so that a sample depends only on the
 current positions (a restarted run samples exactly as the uninterrupted one). On several
 MPI ranks every rank samples, the same, from the particles of all ranks near the points
 (``Domain.particles_near``).
