@@ -122,8 +122,8 @@ def face_pressures(
             for x in sensors.values()
         ]
     )
-    on_face = np.stack([np.interp(s, rel, face_pts[:, k]) for k in (0, 1)], 1)
-    n_on_face = np.stack([np.interp(s, rel, normals[:, k]) for k in (0, 1)], 1)
+    along = np.hstack([face_pts, normals])  # points and normals, interpolated together
+    on_face, n_on_face = np.split(np.stack([np.interp(s, rel, c) for c in along.T], 1), 2, 1)
     n_on_face /= np.linalg.norm(n_on_face, axis=1, keepdims=True)
     p = probes.sample(np.vstack([face_pts, on_face]), np.vstack([normals, n_on_face]))
     means = p[len(face_pts) :].reshape(len(sensors), 3).mean(axis=1)

@@ -90,15 +90,21 @@ def test_outline_load_equals_pressure_integral():
     assert abs(total[1]) > 1.0  # the end face's share: the test sees it
 
 
-def test_probes_read_the_water_on_their_own_side():
-    """A face whose water is on the other side of a thin plate reads 0 with its normal
-    (it is dry), the water's pressure without it."""
+def still_water(lo: list[float], hi: list[float]) -> tuple[Simulation, PressureProbes]:
+    """Water at rest filling the box [lo, hi] (dx = 2 mm, slightly compressed: p > 0), no
+    walls, and eq-18 probes on it."""
     dx = 0.002
-    x = lattice([0.0, -0.02], [0.04, 0.0], dx)  # water below y = 0
+    x = lattice(lo, hi, dx)
     parts = Particles.from_numpy(x, np.full(len(x), dx * dx), np.full(len(x), 1001.0),
                                  np.zeros_like(x), "cpu")
     sim = Simulation(parts, [], SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, 0, 0)))
-    probes = PressureProbes(sim, n_nearest=6)
+    return sim, PressureProbes(sim, n_nearest=6)
+
+
+def test_probes_read_the_water_on_their_own_side():
+    """A face whose water is on the other side of a thin plate reads 0 with its normal
+    (it is dry), the water's pressure without it."""
+    sim, probes = still_water([0.0, -0.02], [0.04, 0.0])  # water below y = 0
     dry_face = np.array([[0.02, 0.003]])  # the top of a 3 mm plate lying on the water
     p_water = float(sim.p.p.numpy()[0])
     assert p_water > 0.0
@@ -113,12 +119,7 @@ def test_a_wall_point_is_dry_beyond_the_water_s_edge():
     particles' cells end there): floor points read the water's pressure where the water,
     with its mirror, fills half the kernel's support or more (x > 0), and 0 beyond the edge
     (x < 0), though the edge's particles lie within the sampling radius 2h of them."""
-    dx = 0.002
-    x = lattice([0.0, 0.0], [0.04, 0.02], dx)
-    parts = Particles.from_numpy(x, np.full(len(x), dx * dx), np.full(len(x), 1001.0),
-                                 np.zeros_like(x), "cpu")
-    sim = Simulation(parts, [], SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, 0, 0)))
-    probes = PressureProbes(sim, n_nearest=6)
+    sim, probes = still_water([0.0, 0.0], [0.04, 0.02])
     p_water = float(sim.p.p.numpy()[0])
     h = sim.h
     floor = np.array([[-1.5 * h, 0.0], [-0.5 * h, 0.0], [0.5 * h, 0.0], [0.02, 0.0]])
