@@ -90,21 +90,21 @@ def test_outline_load_equals_pressure_integral():
     assert abs(total[1]) > 1.0  # the end face's share: the test sees it
 
 
-def still_water(lo: list[float], hi: list[float]) -> tuple[Simulation, PressureProbes]:
-    """Water at rest filling the box [lo, hi] (dx = 2 mm, slightly compressed: p > 0), no
-    walls, and eq-18 probes on it."""
+def still_water(x: np.ndarray, walls: list[Wall]) -> tuple[Simulation, PressureProbes]:
+    """Water at rest at the points x (dx = 2 mm, slightly compressed: p > 0) within
+    ``walls``, and eq-18 probes on it."""
     dx = 0.002
-    x = lattice(lo, hi, dx)
     parts = Particles.from_numpy(x, np.full(len(x), dx * dx), np.full(len(x), 1001.0),
                                  np.zeros_like(x), "cpu")
-    sim = Simulation(parts, [], SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, 0, 0)))
+    sim = Simulation(parts, walls, SPHConfig(dx=dx, eos=TaitEOS(c0=20.0), gravity=(0, 0, 0)))
     return sim, PressureProbes(sim, n_nearest=6)
 
 
 def test_probes_read_the_water_on_their_own_side():
     """A face whose water is on the other side of a thin plate reads 0 with its normal
     (it is dry), the water's pressure without it."""
-    sim, probes = still_water([0.0, -0.02], [0.04, 0.0])  # water below y = 0
+    underside = Wall(np.array([[0.06, 0.0], [-0.02, 0.0]]))  # the water below it
+    sim, probes = still_water(lattice([0.0, -0.02], [0.04, 0.0], 0.002), [underside])
     dry_face = np.array([[0.02, 0.003]])  # the top of a 3 mm plate lying on the water
     p_water = float(sim.p.p.numpy()[0])
     assert p_water > 0.0
@@ -119,13 +119,28 @@ def test_a_wall_point_is_dry_beyond_the_water_s_edge():
     particles' cells end there): floor points read the water's pressure where the water,
     with its mirror, fills half the kernel's support or more (x > 0), and 0 beyond the edge
     (x < 0), though the edge's particles lie within the sampling radius 2h of them."""
-    sim, probes = still_water([0.0, 0.0], [0.04, 0.02])
+    floor = Wall(np.array([[-0.02, 0.0], [0.06, 0.0]]))
+    sim, probes = still_water(lattice([0.0, 0.0], [0.04, 0.02], 0.002), [floor])
     p_water = float(sim.p.p.numpy()[0])
     h = sim.h
-    floor = np.array([[-1.5 * h, 0.0], [-0.5 * h, 0.0], [0.5 * h, 0.0], [0.02, 0.0]])
-    up = np.tile([0.0, 1.0], (len(floor), 1))
-    assert np.all(probes.sample(floor) > 0.0)  # all of them within 2h of the water
-    assert probes.sample(floor, up) == pytest.approx([0.0, 0.0, p_water, p_water], rel=1e-5)
+    points = np.array([[-1.5 * h, 0.0], [-0.5 * h, 0.0], [0.5 * h, 0.0], [0.02, 0.0]])
+    up = np.tile([0.0, 1.0], (len(points), 1))
+    assert np.all(probes.sample(points) > 0.0)  # all of them within 2h of the water
+    assert probes.sample(points, up) == pytest.approx([0.0, 0.0, p_water, p_water], rel=1e-5)
+
+
+def test_a_wet_corner_is_wet():
+    """Water at rest filling the corner of a tank (floor y = 0, side x = 0, its cells ending
+    at both): the corner and the floor next to it read the water's pressure. At the corner
+    the water alone fills a quarter of the kernel's support, with the floor's mirror 0.498 of
+    it (the lattice's sum, below the wet level 1/2); with the mirrors across both walls and
+    the corner's double mirror the whole support."""
+    tank = Wall(np.array([[0.0, 0.04], [0.0, 0.0], [0.06, 0.0]]))
+    sim, probes = still_water(lattice([0.0, 0.0], [0.04, 0.02], 0.002), [tank])
+    p_water = float(sim.p.p.numpy()[0])
+    points = np.array([[0.0, 0.0], [0.25 * sim.h, 0.0], [sim.h, 0.0]])
+    up = np.tile([0.0, 1.0], (len(points), 1))
+    assert probes.sample(points, up) == pytest.approx([p_water] * 3, rel=1e-5)
 
 
 def test_reaction_pressure_carries_the_forces():

@@ -8,21 +8,25 @@ within r. Points with no particle within r read 0 (dry).
 
 Points on a wall come with the wall's normals. Only the particles on the normal's side
 count (a face of a thin plate does not read the water on its other face), and a point is
-wet only where the water, completed by its mirror image across the wall (the ghosts), fills
-at least half of the kernel's support:
+wet only where the water, completed by its mirror images across the walls (the ghosts that
+``ghosts.py`` would make of those particles now), fills at least half of the kernel's
+support:
 
-    C_k = 2 Σ_i ω_i W(x_i − x_k) ≥ 1/2,
+    C_k = Σ_i ω_i (W(x_i − x_k) + Σ_G W(x_G(i) − x_k)) ≥ 1/2,
 
-the level set of C = Σ ω W on which a flat free surface lies (half the support full), so
-that the wet face ends where the water's free surface meets the wall. Elsewhere the point
-is dry and reads 0: the N nearest particles of a point up to r = 2h beyond the contact line
-are the water's edge, and their pressure read there would spread the load over face the
-water does not touch (in a wedge entry the spray root's peak, 2h beyond the wetted length).
-At a concave corner of the wall one mirror fills less than the ghosts of both pieces do (at
-a 10° wedge's keel C_k ≈ 2 · 100°/360° = 0.56 in the half model), so a wet corner stays
-wet. The sums reach 2h whatever r (``reach``). The probes keep their own hash grid of the
-fluid particles, built at each sampling, so that a sample depends only on the
-current positions (a restarted run samples exactly as the uninterrupted one). On several
+the level set of C on which a flat free surface lies (half the support full), so that the
+wet face ends where the water's free surface meets the wall. On a straight wall the one
+mirror doubles the water's sum; at a concave corner the mirrors across both walls and the
+corner's double mirror complete it, so that a wet corner (a wedge's keel, where the water
+alone fills 100° of 360° in the half model) is wet however the particles lie there.
+Elsewhere the point is dry and reads 0: the N nearest particles of a point up to r = 2h
+beyond the contact line are the water's edge, and their pressure read there would spread
+the load over face the water does not touch (in a wedge entry the spray root's peak, 2h
+beyond the wetted length). The fill sums the particles within 6h of the point whatever
+r (``FILL_REACH``: the source of a ghost within 2h of the point lies within 2h + 2e of it,
+e < 2h the point's distance from the ghost's wall). The probes keep their own hash grid of
+the fluid particles, built at each sampling, so that a sample depends only on the current
+positions (a restarted run samples exactly as the uninterrupted one). On several
 MPI ranks every rank samples, the same, from the particles of all ranks near the points
 (``Domain.particles_near``).
 """
@@ -30,13 +34,28 @@ MPI ranks every rank samples, the same, from the particles of all ranks near the
 import numpy as np
 import warp as wp
 
+from warpsph.boundary.ghosts import candidate_ghost
+from warpsph.boundary.walls import WallGeometry
 from warpsph.sph.dimension import storage3
 from warpsph.sph.kernels import SUPPORT, kernel_w
 
 MAX_NEAREST = 16
 WET_FILL = wp.constant(0.5)  # the wall point is wet where C_k reaches this (see above)
+FILL_REACH = 3.0 * SUPPORT  # × h: the farthest source of a ghost within 2h of the point
 vec_nearest = wp.types.vector(length=MAX_NEAREST, dtype=float)
 WEIGHTINGS = {"nearest": 0, "kernel": 1}
+
+
+@wp.func
+def mirrored_w(xi: wp.vec3, xk: wp.vec3, walls: WallGeometry, h: float, sigma: float) -> float:
+    """Σ_G W(x_G − x_k) over the ghosts of a particle at x_i (its mirrors closer than the
+    support 2h to their wall, as ``make_ghosts`` makes them)."""
+    w = float(0.0)
+    for c in range(walls.n_pieces + walls.n_corners):
+        take, kind, d, xg, vg, n1, n2 = candidate_ghost(xi, wp.vec3(), c, 2.0 * h, 0, walls)
+        if take == 1:
+            w += kernel_w(wp.length(xg - xk), h, sigma)
+    return w
 
 
 @wp.kernel
@@ -48,6 +67,7 @@ def sample_pressure(
     points: wp.array(dtype=wp.vec3),
     normals: wp.array(dtype=wp.vec3),
     on_wall: int,
+    walls: WallGeometry,
     radius: float,
     reach: float,
     n_nearest: int,
@@ -74,7 +94,7 @@ def sample_pressure(
         if on_wall == 1:
             if wp.dot(x[j] - xk, normals[k]) < 0.0:
                 continue
-            fill += 2.0 * omega[j] * kernel_w(r, h, sigma)
+            fill += omega[j] * (kernel_w(r, h, sigma) + mirrored_w(x[j], xk, walls, h, sigma))
         if r >= radius:
             continue
         found += 1
@@ -145,7 +165,7 @@ class PressureProbes:
             self._normals.assign(storage3(normals))
         s = self.sim
         x, p, omega = s.p.x, s.p.p, s.p.omega
-        reach = max(self.radius, SUPPORT * s.h)
+        reach = max(self.radius, FILL_REACH * s.h if normals is not None else 0.0)
         if s.domain is not None:
             x, p, omega = s.domain.particles_near(pts, reach, ("x", "p", "omega"))
         self._grid.build(x, reach)
@@ -161,6 +181,7 @@ class PressureProbes:
                 self._points,
                 self._normals,
                 int(normals is not None),
+                s.walls.geometry,
                 self.radius,
                 reach,
                 self.n_nearest,
