@@ -1,4 +1,7 @@
-"""Water entry of a rigid wedge at 30 m/s, 10° deadrise (``--set deadrise_deg=30``: 30°).
+"""Water entry of a rigid wedge at 30 m/s, 10° deadrise (``--set deadrise_deg=30``: 30°), in
+unbounded water (a tank with absorbing floor and far side), the water's sound speed the
+elastic wedge's: Mach 0.1 for the jet at 10° (``_wedge.jet_sound_speed``; at 30°,
+1630 m/s suffices).
 
 References, closed forms or computed: Wagner (1932) and the modified Logvinovich model
 (Korobkin 2004), force and keel pressure; the similarity solution (Zhao & Faltinsen 1993),
@@ -29,16 +32,15 @@ NAME = "rigid-wedge"
 DESCRIPTION = "rigid wedge entering water at constant speed, against Wagner and similarity"
 REFERENCES = []
 PARAMS = {
-    **wedge.wedge_params(c0=1000.0, tank_width=1.35, tank_depth=1.1, far_field="rigid"),
+    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0), tank_width=1.35, tank_depth=1.1,
+                         far_field="absorbing"),
     "dx": Param(0.005, "m", "particle spacing"),
     **scheme_params(shift=0.05),
     **run_params(t_end=0.002, frame_dt=0.00004, series_dt=0.00002),
 }
 QUICK = {"dx": 0.0075, "t_end": 0.0015}
-STUDIES = {"convergence": grid(dx=[0.0075, 0.005, 0.00375], far_field=["absorbing"],
-                               c0=[1500.0, 2000.0, 3000.0]),  # unbounded water, no echo
-           "deadrise_30": grid(dx=[0.0075, 0.005], deadrise_deg=[30.0], far_field=["absorbing"],
-                               c0=[1500.0, 3000.0]),
+STUDIES = {"convergence": grid(dx=[0.0075, 0.005, 0.00375], c0=[1500.0, 2000.0, 3000.0]),
+           "deadrise_30": grid(dx=[0.0075, 0.005], deadrise_deg=[30.0], c0=[1500.0, 3000.0]),
            "wall_layer": [{"shift": 0.0}, {"shift": 0.05}]}
 N_FACE = 121  # points on the face for the force integral
 # Zhao & Faltinsen 1993 similarity solution, (Cp_max, z_max / (V t)) by deadrise (deg)

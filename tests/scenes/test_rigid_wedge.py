@@ -1,26 +1,28 @@
-"""Rigid wedge at 30 m/s, coarse (dx = 7.5 mm), with the scene's particle shifting.
-
-10° deadrise: the sampled force (eq 18, the face's wet points) is the push the water
-received: its impulse within 5 % of the water's momentum, and within 2 % the impulse of the
-face's reaction; the pressure peak at the height of Zhao & Faltinsen's (z_max/(V t) = 0.5556,
-as tabulated by Iafrati 2013, Table 1) within 25 %; the density variation exceeds 1 %, as
-the seed paper reports, and stays weakly compressible. 30° deadrise: the force the water
-exerts on the face (the wall's reaction) within 15 % of the similarity solution
+"""Rigid wedge at 30 m/s with the scene's particle shifting, against the similarity solution
 (scenes/_similarity.py, which reproduces Zhao & Faltinsen's 1993 peak,
-tests/scenes/test_wedge_similarity.py), the peak pressure coefficient within 25 % of Zhao &
-Faltinsen's Cp_max = 6.927 (at 10° the peak, Cp_max = 77.85, is a few mm wide and needs a
-finer resolution), and the reaction's impulse within 2 % of the water's momentum. The keel
-pressure at 10° within 8 % of the similarity solution's in the nearly incompressible limit
-(c0 = 4000 m/s, coarse: dx = 15 mm).
+tests/scenes/test_wedge_similarity.py) and Zhao & Faltinsen's peak (Cp_max, z_max/(V t)) as
+tabulated by Iafrati 2013, Table 1.
 
-The impact-load targets, at the same runs: F_y and the keel pressure within 5 % of the
-similarity solution at every output instant from V t = 3 dx, for the sampled force and for
-the wall's reaction, and the one within 5 % of the other on average; Cp_max within 10 % and
-its height within 5 % of Zhao & Faltinsen's. Met: at 10°, the sampled force within 5 % of
-the reaction. Not met, kept as strict xfails that fail the suite once they pass: the others,
-at both deadrises (at 10° and the scene's c0 = 1000 m/s the water's compressibility lowers
-force and keel pressure alike; at 30° the particles' pressures miss the spray root's peak,
-which the wall's reaction carries; docs/scheme.md, Known limits)"""
+At the scene's sound speed (Mach 0.1 for Wagner's jet: 5350 m/s at 10°, 1630 m/s at 30°) in
+unbounded water, coarse (dx = 10 mm at 10°, 7.5 mm at 30°): the force the water exerts on the
+face (the wall's reaction) within 5 % of the similarity solution on average, at both
+deadrises; at 10° the keel pressure within 5 % on average and the density variation under
+1 %; at 30° the peak pressure coefficient within 25 % of Zhao & Faltinsen's Cp_max = 6.927
+(at 10° the peak, Cp_max = 77.85, is a few mm wide and needs a finer resolution).
+
+Conservation, in a rigid tank at c0 = 1000 m/s (dx = 7.5 mm), whose echo reaches the keel
+late: the reaction's impulse within 2 % of the water's momentum at both deadrises; at 10° the
+sampled force's (eq 18, the face's wet points) within 5 %, the pressure peak at Zhao &
+Faltinsen's height within 25 %, and the density variation above 1 %, as the seed paper
+reports, and under 5 %.
+
+The impact-load targets, at the scene's sound speed: F_y and the keel pressure within 5 % of
+the similarity solution at every output instant from V t = 3 dx, for the sampled force and
+for the wall's reaction, and the one within 5 % of the other on average; Cp_max within 10 %
+and its height within 5 % of Zhao & Faltinsen's. Not met, kept as strict xfails that fail the
+suite once they pass: the instants' pressures carry the acoustic noise of the weakly
+compressible water, and the particles' pressures miss the spray root's peak, which the wall's
+reaction carries (docs/scheme.md, Known limits)."""
 
 from functools import cache
 
@@ -28,6 +30,7 @@ import pytest
 from helpers import build_scene, run_to_end
 
 from scenes import rigid_wedge
+from scenes._wedge import jet_sound_speed
 
 TARGETS = {  # the relative tolerance of each target
     "F_y_worst_over_similarity": 0.05,
@@ -37,6 +40,7 @@ TARGETS = {  # the relative tolerance of each target
     "cp_max_over_zhao_faltinsen": 0.10,
     "z_peak_over_zhao_faltinsen": 0.05,
 }
+TANK = {"c0": 1000.0, "far_field": "rigid"}  # the start's sound reaches a wall at 1.1 ms
 
 
 @cache
@@ -47,31 +51,36 @@ def run(**overrides) -> tuple[dict, dict, dict]:
     return series, {m.name: m for m in case.metrics(series)}, case.params
 
 
-def metrics_of(**overrides) -> dict:
-    return run(**overrides)[1]
+def at_sound_speed(deadrise_deg: float) -> dict:
+    """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water."""
+    c0 = jet_sound_speed(30.0, deadrise_deg)
+    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01 if deadrise_deg == 10.0 else 0.0075)[1]
 
 
-def check_target(deadrise_deg: float, name: str) -> None:
-    metric = metrics_of(deadrise_deg=deadrise_deg)[name]
-    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
+def in_the_tank(deadrise_deg: float) -> tuple[dict, dict, dict]:
+    return run(deadrise_deg=deadrise_deg, **TANK)
+
+
+def test_the_reaction_and_keel_pressure_at_10_degrees():
+    metrics = at_sound_speed(10.0)
+    for name in ("F_y_reaction_over_similarity", "p_A_over_similarity"):
+        assert abs(metrics[name].value - 1.0) < 0.05, metrics[name].as_dict()
+    assert metrics["rho_dev_max"].value < 0.01, metrics["rho_dev_max"].as_dict()
+
+
+def test_30_degree_wedge_against_the_similarity_solution():
+    metrics = at_sound_speed(30.0)
+    reaction = metrics["F_y_reaction_over_similarity"]
+    assert abs(reaction.value - 1.0) < 0.05, reaction.as_dict()
+    assert metrics["cp_max_over_zhao_faltinsen"].passed, metrics["cp_max_over_zhao_faltinsen"]
 
 
 def test_the_sampled_force_is_the_water_s_push_at_10_degrees():
-    metrics = metrics_of(deadrise_deg=10.0)
+    metrics = in_the_tank(10.0)[1]
     assert metrics["z_peak_over_zhao_faltinsen"].passed, metrics["z_peak_over_zhao_faltinsen"]
     assert 0.01 < metrics["rho_dev_max"].value < 0.05
     momentum = metrics["impulse_over_sampled"]
     assert abs(momentum.value - 1.0) < 0.05, momentum.as_dict()
-
-
-def test_sampled_force_target_at_10_degrees():
-    check_target(10.0, "F_y_sampled_over_reaction")
-
-
-def test_30_degree_wedge_against_the_similarity_solution():
-    metrics = metrics_of(deadrise_deg=30.0)
-    for name in ("F_y_reaction_over_similarity", "cp_max_over_zhao_faltinsen"):
-        assert metrics[name].passed, metrics[name].as_dict()
 
 
 @pytest.mark.parametrize("deadrise_deg", [10.0, 30.0])
@@ -80,31 +89,14 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum(deadrise_deg):
     vertical momentum (conservation, fluxes.py) until the sound from the keel reaches a tank
     wall, whose push then adds to it: within 2 %, the reaction being each output row's last
     step and its impulse the trapezoids between the rows (20 µs)."""
-    series, _, params = run(deadrise_deg=deadrise_deg)
+    series, _, params = in_the_tank(deadrise_deg)
     k, impulse = rigid_wedge.impulse_before_echo(params, series, "F_y_reaction")
     assert abs(-series["P_y"][k] / impulse - 1.0) < 0.02, (series["t"][k], series["P_y"][k],
                                                            impulse)
 
 
-def test_keel_pressure_tends_to_the_similarity_solution_as_c0_grows():
-    """The keel pressure of the 10° wedge against the similarity solution's Cp = 16.44
-    (scenes/_similarity.py, Zhao & Faltinsen 1993's problem) in the nearly incompressible
-    limit: c0 = 4000 m/s, the wetting front's Mach number (dc/dt)/c0 = 0.067; unshifted, to
-    0.8 ms, dx = 15 mm, within 8 % and with density variations under 1 %. At the scene's
-    1000 m/s the keel pressure falls short by compressibility (docs/scheme.md), hence the
-    higher c0 here."""
-    metrics = metrics_of(dx=0.015, c0=4000.0, shift=0.0, t_end=0.0008, tank_width=1.2,
-                         tank_depth=1.0)
-    keel = metrics["p_A_over_similarity"]
-    assert abs(keel.value - 1.0) < 0.08, keel.as_dict()
-    assert metrics["rho_dev_max"].value < 0.01, metrics["rho_dev_max"].as_dict()
-
-
-@pytest.mark.xfail(strict=True, reason="compressibility and the spray root: docs/scheme.md")
-@pytest.mark.parametrize(
-    "deadrise_deg,name",
-    [(10.0, name) for name in TARGETS if name != "F_y_sampled_over_reaction"]
-    + [(30.0, name) for name in TARGETS],
-)
+@pytest.mark.xfail(strict=True, reason="acoustic noise and the spray root: docs/scheme.md")
+@pytest.mark.parametrize("deadrise_deg,name", [(d, n) for d in (10.0, 30.0) for n in TARGETS])
 def test_impact_load_target(deadrise_deg, name):
-    check_target(deadrise_deg, name)
+    metric = at_sound_speed(deadrise_deg)[name]
+    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
