@@ -16,13 +16,15 @@ sampled force's (eq 18, the face's wet points) within 5 %, the pressure peak at 
 Faltinsen's height within 25 %, and the density variation above 1 %, as the seed paper
 reports, and under 5 %.
 
+With -m slow the 30° wedge at 5 mm, to 2 ms, against the same bounds and targets.
+
 The impact-load targets, at the scene's sound speed: F_y and the keel pressure within 5 % of
 the similarity solution at every output instant from V t = 3 dx, for the sampled force and
 for the wall's reaction, and the one within 5 % of the other on average; Cp_max within 10 %
 and its height within 5 % of Zhao & Faltinsen's. Not met, kept as strict xfails that fail the
-suite once they pass: the instants' pressures carry the acoustic noise of the weakly
-compressible water, and the particles' pressures miss the spray root's peak, which the wall's
-reaction carries (docs/scheme.md, Known limits)."""
+suite once they pass: with the scene's shifting the instants' loads carry the pulses of the
+contact line crossing the particle columns, and the particles' pressures miss the spray
+root's peak, which the wall's reaction carries (docs/scheme.md, Known limits)."""
 
 from functools import cache
 
@@ -51,9 +53,12 @@ def run(**overrides) -> tuple[dict, dict, dict]:
     return series, {m.name: m for m in case.metrics(series)}, case.params
 
 
-def at_sound_speed(deadrise_deg: float) -> dict:
-    """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water."""
+def at_sound_speed(deadrise_deg: float, fine: bool = False) -> dict:
+    """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water:
+    coarse (10 mm at 10°, 7.5 mm at 30°), or ``fine`` (5 mm, the scene's run to 2 ms)."""
     c0 = jet_sound_speed(30.0, deadrise_deg)
+    if fine:
+        return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005, t_end=0.002)[1]
     return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01 if deadrise_deg == 10.0 else 0.0075)[1]
 
 
@@ -68,11 +73,19 @@ def test_the_reaction_and_keel_pressure_at_10_degrees():
     assert metrics["rho_dev_max"].value < 0.01, metrics["rho_dev_max"].as_dict()
 
 
-def test_30_degree_wedge_against_the_similarity_solution():
-    metrics = at_sound_speed(30.0)
+def check_30_degrees(metrics: dict) -> None:
     reaction = metrics["F_y_reaction_over_similarity"]
     assert abs(reaction.value - 1.0) < 0.05, reaction.as_dict()
     assert metrics["cp_max_over_zhao_faltinsen"].passed, metrics["cp_max_over_zhao_faltinsen"]
+
+
+def test_30_degree_wedge_against_the_similarity_solution():
+    check_30_degrees(at_sound_speed(30.0))
+
+
+@pytest.mark.slow
+def test_30_degree_wedge_at_5mm():
+    check_30_degrees(at_sound_speed(30.0, fine=True))
 
 
 def test_the_sampled_force_is_the_water_s_push_at_10_degrees():
@@ -95,8 +108,19 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum(deadrise_deg):
                                                            impulse)
 
 
-@pytest.mark.xfail(strict=True, reason="acoustic noise and the spray root: docs/scheme.md")
+def check_target(metrics: dict, name: str) -> None:
+    metric = metrics[name]
+    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
+
+
+@pytest.mark.xfail(strict=True, reason="wetting pulses and the spray root: docs/scheme.md")
 @pytest.mark.parametrize("deadrise_deg,name", [(d, n) for d in (10.0, 30.0) for n in TARGETS])
 def test_impact_load_target(deadrise_deg, name):
-    metric = at_sound_speed(deadrise_deg)[name]
-    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
+    check_target(at_sound_speed(deadrise_deg), name)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="wetting pulses and the spray root: docs/scheme.md")
+@pytest.mark.parametrize("name", list(TARGETS))
+def test_impact_load_target_at_5mm_30_degrees(name):
+    check_target(at_sound_speed(30.0, fine=True), name)
