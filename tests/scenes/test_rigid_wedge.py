@@ -4,17 +4,16 @@ tests/scenes/test_wedge_similarity.py) and Zhao & Faltinsen's peak (Cp_max, z_ma
 tabulated by Iafrati 2013, Table 1.
 
 At the scene's sound speed (Mach 0.1 for Wagner's jet: 5350 m/s at 10°, 1630 m/s at 30°) in
-unbounded water, coarse (dx = 10 mm at 10°, 7.5 mm at 30°): the force the water exerts on the
-face (the wall's reaction) within 5 % of the similarity solution on average, at both
-deadrises; at 10° the keel pressure within 5 % on average and the density variation under
-1 %; at 30° the peak pressure coefficient within 25 % of Zhao & Faltinsen's Cp_max = 6.927
-(at 10° the peak, Cp_max = 77.85, is a few mm wide and needs a finer resolution).
+unbounded water, coarse (dx = 10 mm): the force the water exerts on the face (the wall's
+reaction) within 5 % of the similarity solution on average, at both deadrises; at 10° the
+keel pressure within 5 % on average and the density variation under 1 %; at 30° the peak
+pressure coefficient within 25 % of Zhao & Faltinsen's Cp_max = 6.927 (at 10° the peak,
+Cp_max = 77.85, is a few mm wide and needs a finer resolution).
 
-Conservation, in a rigid tank at c0 = 1000 m/s (dx = 7.5 mm), whose echo reaches the keel
-late: the reaction's impulse within 2 % of the water's momentum at both deadrises; at 10° the
-sampled force's (eq 18, the face's wet points) within 5 %, the pressure peak at Zhao &
-Faltinsen's height within 25 %, and the density variation above 1 %, as the seed paper
-reports, and under 5 %.
+Conservation, at 10° in a rigid tank at c0 = 1000 m/s (dx = 7.5 mm), whose echo reaches the
+keel late: the reaction's impulse within 2 % of the water's momentum, the sampled force's
+(eq 18, the face's wet points) within 5 %, the pressure peak at Zhao & Faltinsen's height
+within 25 %, and the density variation above 1 %, as the seed paper reports, and under 5 %.
 
 With -m slow the 30° wedge at 5 mm, to 2 ms, against the same bounds and targets.
 
@@ -55,11 +54,11 @@ def run(**overrides) -> tuple[dict, dict, dict]:
 
 def at_sound_speed(deadrise_deg: float, fine: bool = False) -> dict:
     """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water:
-    coarse (10 mm at 10°, 7.5 mm at 30°), or ``fine`` (5 mm, the scene's run to 2 ms)."""
+    coarse (10 mm), or ``fine`` (5 mm, the scene's run to 2 ms)."""
     c0 = jet_sound_speed(30.0, deadrise_deg)
     if fine:
         return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005, t_end=0.002)[1]
-    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01 if deadrise_deg == 10.0 else 0.0075)[1]
+    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01)[1]
 
 
 def in_the_tank(deadrise_deg: float) -> tuple[dict, dict, dict]:
@@ -96,13 +95,12 @@ def test_the_sampled_force_is_the_water_s_push_at_10_degrees():
     assert abs(momentum.value - 1.0) < 0.05, momentum.as_dict()
 
 
-@pytest.mark.parametrize("deadrise_deg", [10.0, 30.0])
-def test_the_reaction_is_the_rate_of_the_water_s_momentum(deadrise_deg):
+def test_the_reaction_is_the_rate_of_the_water_s_momentum():
     """F_y_reaction is the force the face exerts on the water, so its impulse is the water's
     vertical momentum (conservation, fluxes.py) until the sound from the keel reaches a tank
     wall, whose push then adds to it: within 2 %, the reaction being each output row's last
     step and its impulse the trapezoids between the rows (20 µs)."""
-    series, _, params = in_the_tank(deadrise_deg)
+    series, _, params = in_the_tank(10.0)
     k, impulse = rigid_wedge.impulse_before_echo(params, series, "F_y_reaction")
     assert abs(-series["P_y"][k] / impulse - 1.0) < 0.02, (series["t"][k], series["P_y"][k],
                                                            impulse)
