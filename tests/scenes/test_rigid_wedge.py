@@ -61,8 +61,9 @@ def at_sound_speed(deadrise_deg: float, fine: bool = False) -> dict:
     return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01)[1]
 
 
-def in_the_tank(deadrise_deg: float) -> tuple[dict, dict, dict]:
-    return run(deadrise_deg=deadrise_deg, **TANK)
+def in_the_tank() -> tuple[dict, dict, dict]:
+    """The 10° wedge's run in the rigid tank at 1000 m/s."""
+    return run(deadrise_deg=10.0, **TANK)
 
 
 def test_the_reaction_and_keel_pressure_at_10_degrees():
@@ -88,7 +89,7 @@ def test_30_degree_wedge_at_5mm():
 
 
 def test_the_sampled_force_is_the_water_s_push_at_10_degrees():
-    metrics = in_the_tank(10.0)[1]
+    metrics = in_the_tank()[1]
     assert metrics["z_peak_over_zhao_faltinsen"].passed, metrics["z_peak_over_zhao_faltinsen"]
     assert 0.01 < metrics["rho_dev_max"].value < 0.05
     momentum = metrics["impulse_over_sampled"]
@@ -100,7 +101,7 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum():
     vertical momentum (conservation, fluxes.py) until the sound from the keel reaches a tank
     wall, whose push then adds to it: within 2 %, the reaction being each output row's last
     step and its impulse the trapezoids between the rows (20 µs)."""
-    series, _, params = in_the_tank(10.0)
+    series, _, params = in_the_tank()
     k, impulse = rigid_wedge.impulse_before_echo(params, series, "F_y_reaction")
     assert abs(-series["P_y"][k] / impulse - 1.0) < 0.02, (series["t"][k], series["P_y"][k],
                                                            impulse)
