@@ -31,19 +31,21 @@ MACH = 0.1  # weak compressibility: the water's largest speed over its sound spe
 Face = Callable[[float], tuple[np.ndarray, np.ndarray]]
 
 
-def wedge_params(c0: float, tank_width: float, tank_depth: float, far_field: str,
-                 speed: float = 30.0, deadrise_deg: float = 10.0, panel_length: float = 0.6,
-                 n_nearest: int = 6) -> dict[str, Param]:
+def wedge_params(c0: float, speed: float = 30.0, deadrise_deg: float = 10.0,
+                 panel_length: float = 0.6, n_nearest: int = 6) -> dict[str, Param]:
     """The parameters of a wedge entry: the wedge, the water's sound speed, the tank and the
-    pressure probes, with the scene's defaults."""
+    pressure probes, with the scene's defaults. The tank is unbounded water to 2.5 ms: the
+    smallest whose absorbing floor and far side leave the probes as a tank twice as large
+    does (``tests/scenes/test_wedge_tank.py``); in a smaller one the water's near field
+    reaches the boundaries and raises the loads."""
     return {
         "speed": Param(speed, "m/s", "constant entry speed of the wedge", valid=POSITIVE),
         "deadrise_deg": Param(deadrise_deg, "°", "deadrise angle of the wedge"),
         "panel_length": Param(panel_length, "m", "horizontal projection of a face, keel to chine"),
         "c0": Param(c0, "m/s", "sound speed of the water"),
-        "tank_width": Param(tank_width, "m", "width of the half model's tank"),
-        "tank_depth": Param(tank_depth, "m", "depth of the water"),
-        "far_field": Param(far_field, "", "tank floor and far side: absorbing or rigid"),
+        "tank_width": Param(1.8, "m", "width of the half model's tank"),
+        "tank_depth": Param(1.5, "m", "depth of the water"),
+        "far_field": Param("absorbing", "", "tank floor and far side: absorbing or rigid"),
         "n_nearest": Param(n_nearest, "", "particles a pressure probe averages over"),
     }
 

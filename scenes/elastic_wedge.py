@@ -29,8 +29,7 @@ ONE_WAY = [Reference("w_B", DATA / f"elastic_wedge_deflection_B_one_way_{load}.c
            for load, name in (("wagner", "Wagner's"), ("similarity", "the similarity solution's"))]
 REFERENCES = ANALYTICAL + ONE_WAY
 PARAMS = {
-    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0), tank_width=1.8, tank_depth=1.5,
-                         far_field="absorbing"),
+    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0)),
     "thickness": Param(0.04, "m", "thickness of the panel"),
     **common.beam_params(E=67.5e9, nu=0.34, rho_s=2700.0, n_elements=60, section="beam"),
     "integrator": Param("hht", "", "the panel's time integrator (fem.newmark): hht, newmark"),

@@ -32,10 +32,9 @@ NAME = "rigid-wedge"
 DESCRIPTION = "rigid wedge entering water at constant speed, against Wagner and similarity"
 REFERENCES = []
 PARAMS = {
-    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0), tank_width=1.35, tank_depth=1.1,
-                         far_field="absorbing"),
+    **wedge.wedge_params(c0=wedge.jet_sound_speed(30.0, 10.0)),
     "dx": Param(0.005, "m", "particle spacing"),
-    **scheme_params(shift=0.05),
+    **scheme_params(),
     **run_params(t_end=0.002, frame_dt=0.00004, series_dt=0.00002),
 }
 QUICK = {"dx": 0.0075, "t_end": 0.0015}

@@ -1,29 +1,26 @@
-"""Rigid wedge at 30 m/s with the scene's particle shifting, against the similarity solution
-(scenes/_similarity.py, which reproduces Zhao & Faltinsen's 1993 peak,
-tests/scenes/test_wedge_similarity.py) and Zhao & Faltinsen's peak (Cp_max, z_max/(V t)) as
-tabulated by Iafrati 2013, Table 1.
+"""Rigid wedge at 30 m/s against the similarity solution (scenes/_similarity.py, which
+reproduces Zhao & Faltinsen's 1993 peak, tests/scenes/test_wedge_similarity.py) and Zhao &
+Faltinsen's peak (Cp_max, z_max/(V t)) as tabulated by Iafrati 2013, Table 1.
 
 At the scene's sound speed (Mach 0.1 for Wagner's jet: 5350 m/s at 10°, 1630 m/s at 30°) in
-unbounded water, coarse (dx = 10 mm): the force the water exerts on the face (the wall's
-reaction) within 5 % of the similarity solution on average, at both deadrises; at 10° the
-keel pressure within 5 % on average and the density variation under 1 %; at 30° the peak
-pressure coefficient within 25 % of Zhao & Faltinsen's Cp_max = 6.927 (at 10° the peak,
-Cp_max = 77.85, is a few mm wide and needs a finer resolution).
+unbounded water, unshifted, coarse (dx = 10 mm, to 2 ms), the impact-load targets that are
+met: at 10° the wall's reaction and the keel pressure within 5 % of the similarity solution
+at every output instant from V t = 3 dx, and the density variation under 1 %; at 30° the
+reaction within 5 % of the similarity force on average, the sampled force (eq 18, the face's
+wet points) within 5 % of the reaction, and the peak pressure coefficient within 10 % of
+Zhao & Faltinsen's Cp_max = 6.927.
 
-Conservation, at 10° in a rigid tank at c0 = 1000 m/s (dx = 7.5 mm), whose echo reaches the
-keel late: the reaction's impulse within 2 % of the water's momentum, the sampled force's
-(eq 18, the face's wet points) within 5 %, the pressure peak at Zhao & Faltinsen's height
+Conservation, at 10° shifted (the scheme's ζ = 0.05) in a rigid tank at c0 = 1000 m/s, whose
+echo reaches the keel after the run: the reaction's impulse within 2 % of the water's
+momentum, the sampled force's within 5 %, the pressure peak at Zhao & Faltinsen's height
 within 25 %, and the density variation above 1 %, as the seed paper reports, and under 5 %.
 
-With -m slow the 30° wedge at 5 mm, to 2 ms, against the same bounds and targets.
+With -m slow the 30° wedge at 5 mm against the same bounds and targets.
 
-The impact-load targets, at the scene's sound speed: F_y and the keel pressure within 5 % of
-the similarity solution at every output instant from V t = 3 dx, for the sampled force and
-for the wall's reaction, and the one within 5 % of the other on average; Cp_max within 10 %
-and its height within 5 % of Zhao & Faltinsen's. Not met, kept as strict xfails that fail the
-suite once they pass: with the scene's shifting the instants' loads carry the pulses of the
-contact line crossing the particle columns, and the particles' pressures miss the spray
-root's peak, which the wall's reaction carries (docs/scheme.md, Known limits)."""
+The targets not met are strict xfails, which fail the suite once they pass: the sampled
+force and its peak carry the first particle row's excess pressure at 10°, the peak's Cp and
+height are cut by the jet root, thinner than dx, and at 30° the keel pressure lies below the
+solution (docs/scheme.md, Known limits)."""
 
 from functools import cache
 
@@ -41,7 +38,9 @@ TARGETS = {  # the relative tolerance of each target
     "cp_max_over_zhao_faltinsen": 0.10,
     "z_peak_over_zhao_faltinsen": 0.05,
 }
-TANK = {"c0": 1000.0, "far_field": "rigid"}  # the start's sound reaches a wall at 1.1 ms
+MET = {10.0: ("F_y_reaction_worst_over_similarity", "p_A_worst_over_similarity"),
+       30.0: ("F_y_sampled_over_reaction", "cp_max_over_zhao_faltinsen")}  # at 10 mm
+TANK = {"c0": 1000.0, "far_field": "rigid", "shift": 0.05}  # sound at a wall at 1.5 ms
 
 
 @cache
@@ -54,29 +53,33 @@ def run(**overrides) -> tuple[dict, dict, dict]:
 
 def at_sound_speed(deadrise_deg: float, fine: bool = False) -> dict:
     """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water:
-    coarse (10 mm), or ``fine`` (5 mm, the scene's run to 2 ms)."""
+    coarse (10 mm), or ``fine`` (5 mm), to 2 ms."""
     c0 = jet_sound_speed(30.0, deadrise_deg)
-    if fine:
-        return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005, t_end=0.002)[1]
-    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.01)[1]
+    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005 if fine else 0.01)[1]
 
 
 def in_the_tank() -> tuple[dict, dict, dict]:
-    """The 10° wedge's run in the rigid tank at 1000 m/s."""
-    return run(deadrise_deg=10.0, **TANK)
+    """The 10° wedge's run in the rigid tank at 1000 m/s, shifted, coarse (10 mm)."""
+    return run(deadrise_deg=10.0, dx=0.01, **TANK)
+
+
+def check_target(metrics: dict, name: str) -> None:
+    metric = metrics[name]
+    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
 
 
 def test_the_reaction_and_keel_pressure_at_10_degrees():
     metrics = at_sound_speed(10.0)
-    for name in ("F_y_reaction_over_similarity", "p_A_over_similarity"):
-        assert abs(metrics[name].value - 1.0) < 0.05, metrics[name].as_dict()
+    for name in MET[10.0]:
+        check_target(metrics, name)
     assert metrics["rho_dev_max"].value < 0.01, metrics["rho_dev_max"].as_dict()
 
 
 def check_30_degrees(metrics: dict) -> None:
     reaction = metrics["F_y_reaction_over_similarity"]
     assert abs(reaction.value - 1.0) < 0.05, reaction.as_dict()
-    assert metrics["cp_max_over_zhao_faltinsen"].passed, metrics["cp_max_over_zhao_faltinsen"]
+    for name in MET[30.0]:
+        check_target(metrics, name)
 
 
 def test_30_degree_wedge_against_the_similarity_solution():
@@ -107,19 +110,18 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum():
                                                            impulse)
 
 
-def check_target(metrics: dict, name: str) -> None:
-    metric = metrics[name]
-    assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
+NOT_MET = "the first row's excess, the jet root, the 30° keel: docs/scheme.md, Known limits"
 
 
-@pytest.mark.xfail(strict=True, reason="wetting pulses and the spray root: docs/scheme.md")
-@pytest.mark.parametrize("deadrise_deg,name", [(d, n) for d in (10.0, 30.0) for n in TARGETS])
+@pytest.mark.xfail(strict=True, reason=NOT_MET)
+@pytest.mark.parametrize("deadrise_deg,name", [(d, n) for d in (10.0, 30.0) for n in TARGETS
+                                               if n not in MET[d]])
 def test_impact_load_target(deadrise_deg, name):
     check_target(at_sound_speed(deadrise_deg), name)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="wetting pulses and the spray root: docs/scheme.md")
-@pytest.mark.parametrize("name", list(TARGETS))
+@pytest.mark.xfail(strict=True, reason=NOT_MET)
+@pytest.mark.parametrize("name", [n for n in TARGETS if n not in MET[30.0]])
 def test_impact_load_target_at_5mm_30_degrees(name):
     check_target(at_sound_speed(30.0, fine=True), name)
