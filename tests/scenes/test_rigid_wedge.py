@@ -4,11 +4,11 @@ Faltinsen's peak (Cp_max, z_max/(V t)) as tabulated by Iafrati 2013, Table 1.
 
 At the scene's sound speed (Mach 0.1 for Wagner's jet: 5350 m/s at 10°, 1630 m/s at 30°) in
 unbounded water, unshifted, coarse (dx = 10 mm, to 2 ms), the impact-load targets that are
-met: at 10° the wall's reaction and the keel pressure within 5 % of the similarity solution
-at every output instant from V t = 3 dx, and the density variation under 1 %; at 30° the
-reaction within 5 % of the similarity force on average, the sampled force (eq 18, the face's
-wet points) within 5 % of the reaction, and the peak pressure coefficient within 10 % of
-Zhao & Faltinsen's Cp_max = 6.927.
+met: at 10° the wall's reaction within 5 % of the similarity solution at every output instant
+from V t = 3 dx, and the density variation under 1 %; at 30° the reaction within 5 % of the
+similarity force on average, the sampled force (eq 18, the face's wet points) within 5 % of
+the reaction, and the peak pressure coefficient within 10 % of Zhao & Faltinsen's
+Cp_max = 6.927.
 
 Conservation, at 10° shifted (the scheme's ζ = 0.05) in a rigid tank at c0 = 1000 m/s, whose
 echo reaches the keel after the run: the reaction's impulse within 2 % of the water's
@@ -18,9 +18,10 @@ within 25 %, and the density variation above 1 %, as the seed paper reports, and
 With -m slow the 30° wedge at 5 mm against the same bounds and targets.
 
 The targets not met are strict xfails, which fail the suite once they pass: the sampled
-force and its peak carry the first particle row's excess pressure at 10°, the peak's Cp and
-height are cut by the jet root, thinner than dx, and at 30° the keel pressure lies below the
-solution (docs/scheme.md, Known limits)."""
+force and its peak carry the first particle row's excess pressure at 10°, and so does the
+keel pressure late in the run; the peak's Cp and height are cut by the jet root, thinner than
+dx; at 30° the keel pressure and the reaction scatter once the spray root's sampled pressure
+turns negative (docs/scheme.md, Known limits)."""
 
 from functools import cache
 
@@ -38,7 +39,7 @@ TARGETS = {  # the relative tolerance of each target
     "cp_max_over_zhao_faltinsen": 0.10,
     "z_peak_over_zhao_faltinsen": 0.05,
 }
-MET = {10.0: ("F_y_reaction_worst_over_similarity", "p_A_worst_over_similarity"),
+MET = {10.0: ("F_y_reaction_worst_over_similarity",),
        30.0: ("F_y_sampled_over_reaction", "cp_max_over_zhao_faltinsen")}  # at 10 mm
 TANK = {"c0": 1000.0, "far_field": "rigid", "shift": 0.05}  # sound at a wall at 1.5 ms
 
@@ -55,7 +56,7 @@ def at_sound_speed(deadrise_deg: float, fine: bool = False) -> dict:
     """The metrics at the scene's sound speed rule for ``deadrise_deg``, in unbounded water:
     coarse (10 mm), or ``fine`` (5 mm), to 2 ms."""
     c0 = jet_sound_speed(30.0, deadrise_deg)
-    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005 if fine else 0.01)[1]
+    return run(deadrise_deg=deadrise_deg, c0=c0, dx=0.005 if fine else 0.01, t_end=0.002)[1]
 
 
 def in_the_tank() -> tuple[dict, dict, dict]:
@@ -68,7 +69,7 @@ def check_target(metrics: dict, name: str) -> None:
     assert abs(metric.value / metric.reference - 1.0) < TARGETS[name], metric.as_dict()
 
 
-def test_the_reaction_and_keel_pressure_at_10_degrees():
+def test_the_reaction_at_10_degrees():
     metrics = at_sound_speed(10.0)
     for name in MET[10.0]:
         check_target(metrics, name)
@@ -110,7 +111,7 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum():
                                                            impulse)
 
 
-NOT_MET = "the first row's excess, the jet root, the 30° keel: docs/scheme.md, Known limits"
+NOT_MET = "the first row's excess, the jet root, the late spray root: docs/scheme.md, Known limits"
 
 
 @pytest.mark.xfail(strict=True, reason=NOT_MET)

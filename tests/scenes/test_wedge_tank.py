@@ -7,14 +7,15 @@ keel at 2.7 ms, after the run's end, at c0 = ``C0`` (at the scene's 5350 m/s it 
 a tank 7 m deep). The absorbing boundaries' reflection (linear: (cos θ − 1)/(cos θ + 1))
 and the water's near field, which sets the tank's size, do not depend on c0; with -m slow
 the tank at the scene's c0 is checked against one twice as large. Deviation: max |a − b|
-over 0.5–2.5 ms over the reference's largest value for w_B and F_y; the relative L2 norm
-for the pressures (p_C's spray-root front arrives a sample apart). At dx = 20 mm (10 mm
-with -m slow):
+over 0.5–2.5 ms over the reference's largest value for w_B; the relative L2 norm for the
+face's pressures and their integral F_y (p_C's spray-root front arrives a sample apart, and
+near the chine F_y differs between two runs by up to half a per cent at single samples,
+which a maximum would add to the tank's part). At dx = 20 mm (10 mm with -m slow):
 
 - the scene's tank (1.8 × 1.5, absorbing): w_B and F_y within 1 %, the pressures within
-  ``PRESSURES`` (relative L2);
-- a smaller one (1.2 × 1.0, absorbing) does change the probes, w_B by over 2 % and F_y by
-  over 4 %: the water's near field (its incompressible part) reaches the boundaries;
+  ``PRESSURES``;
+- a smaller one (1.2 × 1.0, absorbing) does change the probes, w_B and F_y by over 2 %: the
+  water's near field (its incompressible part) reaches the boundaries;
 - the scene's tank with rigid walls does too, w_B and p_A by over 3 %: the floor's echo
   of the initial wave reaches the keel at 1.45 ms."""
 
@@ -28,8 +29,8 @@ from warpsph.app.params import defaults
 T_END = 2.5e-3
 C0 = 2000.0  # m/s: the sound speed at which the rigid 2.9 m × 2.7 m tank is unbounded water
 SAME_INSTANT = 1e-6  # s: samples compared where both runs took one (well below their Δt)
-SMOOTH = ("w_B", "F_y")  # max deviation under 1 %
-PRESSURES = {"p_A": 0.015, "p_D": 0.04, "p_B": 0.04, "p_C": 0.04}  # relative L2 under these
+SMOOTH = ("w_B",)  # max deviation under 1 %
+PRESSURES = {"F_y": 0.01, "p_A": 0.015, "p_D": 0.04, "p_B": 0.04, "p_C": 0.04}  # relative L2
 
 
 def run(dx: float, far_field: str, width: float, depth: float, c0: float = C0) -> dict:
@@ -76,7 +77,7 @@ def check_tank(dx: float) -> None:
     assert_unchanged(deviations(run(dx, p["far_field"], p["tank_width"], p["tank_depth"]),
                                 unbounded))
     smaller = deviations(run(dx, "absorbing", 1.2, 1.0), unbounded)
-    assert smaller["w_B"] > 0.02 and smaller["F_y"] > 0.04, smaller  # too small a tank
+    assert smaller["w_B"] > 0.02 and smaller["F_y"] > 0.02, smaller  # too small a tank
     reflecting = deviations(run(dx, "rigid", p["tank_width"], p["tank_depth"]), unbounded)
     assert reflecting["w_B"] > 0.03 and reflecting["p_A"] > 0.03, reflecting
 

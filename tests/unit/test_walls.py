@@ -155,42 +155,38 @@ def test_corner_box_holds_every_point_within_reach_of_both_lines(turn_deg):
         assert np.allclose(hi[0, :2] - lo[0, :2], np.ptp(pts[:8, :2], axis=0), rtol=2e-3)
 
 
-@pytest.mark.parametrize("interior_deg", [100.0, 130.0])
-def test_corner_ghosts_follow_the_double_mirror_rule(interior_deg):
-    # a V of interior angle 100° or 130°: the corner ghosts that the walls make for a cloud
-    # of particles in it are those of the rule of ghosts.py: closer than 2h to both lines,
-    # and the double image behind both (some particles have one, some not)
-    half = np.radians(0.5 * interior_deg)
+@pytest.mark.parametrize("interior_deg", [90.0, 100.0, 120.0, 135.0, 145.0])
+def test_a_corner_s_images_fill_the_rest_of_the_kernel_support_once(interior_deg):
+    # water filling a V of interior angle Θ within 2h of its corner, uniformly: its ghosts,
+    # images at the same distance from the corner, fill the rest of the disc at the water's
+    # density, in every 10° sector (ghosts.image_reach); the mirrors of the particles within
+    # 90° of a line and the double mirror behind both lines alone do so only at 90° (at
+    # 120° they leave a 30° sector empty and fill another twice)
+    theta = np.radians(interior_deg)
+    half = 0.5 * theta
     left = (-np.sin(half), np.cos(half))
     right = (np.sin(half), np.cos(half))
     wall = Wall([(0.5 * left[0], 0.5 * left[1]), (0.0, 0.0), (0.5 * right[0], 0.5 * right[1])],
                 name="vee")
     dx = 0.01
+    radius = 2.0 * 1.5 * dx
     rng = np.random.default_rng(5)
-    pts = np.column_stack([rng.uniform(-0.05, 0.05, 300), rng.uniform(0.0, 0.06, 300)])
-    t1 = -np.array(left) / np.linalg.norm(left)  # into the corner, then out of it
-    t2 = np.array(right) / np.linalg.norm(right)
-    n1, n2 = np.array([-t1[1], t1[0]]), np.array([-t2[1], t2[0]])
-    d1, d2 = pts @ n1, pts @ n2
-    inside = (d1 > 0.0) & (d2 > 0.0)
-    pts = pts[inside]
-    d1, d2 = d1[inside], d2[inside]
-    x1 = pts - 2.0 * d1[:, None] * n1
-    xg = x1 - 2.0 * (x1 @ n2)[:, None] * n2
-    support = 2.0 * 1.5 * dx
-    expected = (np.maximum(d1, d2) < support) & (xg @ n1 < 0.0) & (xg @ n2 < 0.0)
-    assert 5 < expected.sum() < len(pts)  # both kinds of particle are there
-    parts = Particles.from_numpy(np.column_stack([pts, np.zeros(len(pts))]),
-                                 np.full(len(pts), dx * dx), np.full(len(pts), 1000.0),
-                                 np.zeros((len(pts), 3)), "cpu")
+    n = 20000
+    r = radius * np.sqrt(rng.uniform(0.0, 1.0, n))
+    phi = np.pi / 2 + half - rng.uniform(0.0, theta, n)  # from the left arm to the right
+    pts = np.column_stack([r * np.cos(phi), r * np.sin(phi), np.zeros(n)])
+    parts = Particles.from_numpy(pts, np.full(n, dx * dx), np.full(n, 1000.0),
+                                 np.zeros((n, 3)), "cpu")
     sim = Simulation(parts, [wall], SPHConfig(dx=dx, eos=TaitEOS(c0=10.0),
                                                gravity=(0.0, 0.0, 0.0)))
     sim.make_ghosts(0.0)
-    g = slice(0, sim.n_ghosts)
-    ghosts = sim.ghosts.arrays
-    corner = ghosts.kind.numpy()[g] < 0
-    made = np.zeros(len(pts), bool)
-    made[ghosts.src.numpy()[g][corner]] = True
-    assert np.array_equal(made, expected)
-    assert np.allclose(ghosts.points.numpy()[sim.n:][: sim.n_ghosts][corner, :2],
-                       xg[ghosts.src.numpy()[g][corner]], atol=1e-6)
+    g = sim.ghosts.arrays.points.numpy()[n:][: sim.n_ghosts, :2]
+    g = g[np.hypot(g[:, 0], g[:, 1]) < radius]  # the parked ones lie far away
+    # each image's angle clockwise from the right arm round to the left one, in (0, 2π − Θ)
+    beyond = (np.pi / 2 - half - np.arctan2(g[:, 1], g[:, 0])) % (2.0 * np.pi)
+    rest = 2.0 * np.pi - theta
+    assert beyond.max() < rest + 1e-4
+    edges = np.linspace(0.0, rest, int(round(np.degrees(rest) / 10.0)) + 1)
+    counts = np.histogram(beyond, bins=edges)[0]
+    density = counts / (n * np.diff(edges) / theta)
+    assert np.allclose(density, 1.0, atol=0.1), density.round(2)

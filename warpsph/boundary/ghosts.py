@@ -11,8 +11,11 @@ V_p is the wall velocity at x_p. The ghosts of an absorbing piece (a far-field b
 ``walls.py``) copy the velocity, V_G = V_i: an even extension of ρ and v for the
 gradients (∂/∂n ≈ 0 there); the fluxes give them the far field's state
 (``fluxes.far_field_pair``). Near a concave corner between two pieces (lines 1, 2 through
-the corner c) a third ghost is the double mirror x_G = c + R₂R₁(x_i − c), kept where it
-lies behind both lines (exact for right angles). Ghosts carry the source particle's volume,
+the corner c, the water's angle Θ between them) a particle within Θ' = min(Θ, π − Θ/2) of a
+line has its mirror across that whole line, also where its nearest point on the piece is c,
+and a third ghost is the double mirror x_G = c + R₂R₁(x_i − c), kept where it lies behind
+both lines and farther than Θ' from each (``image_reach``): the images fill the rest of the
+kernel's support round c once for any Θ in [π/2, π). Ghosts carry the source particle's volume,
 density and pressure; kernels read those through ``src`` and map vector and tensor fields of
 the source with R (∇φ_G = R ∇φ_i, B_G = R B_i Rᵀ).
 
@@ -93,15 +96,37 @@ def piece_vertex(first: int, nseg: int, closed: int, k: int) -> int:
 
 
 @wp.func
+def image_reach(cv: wp.vec3i, vert_x: wp.array(dtype=wp.vec3)) -> float:
+    """cos Θ' of the concave corner cv (vertices before, at, after): a particle at an angle
+    up to Θ' = min(Θ, π − Θ/2) from one of its lines has its mirror across that whole line,
+    and the corner's double mirror fills what lies farther than Θ' from both, so that the
+    water's images fill the rest of the kernel's support around the corner once, whatever
+    the water's angle Θ in (π/2, π) (``corner_ghost``). The mirrors of the particles within
+    π/2 of a line (their nearest point on its piece) and the double mirror behind both lines
+    do that only where Θ = π/2: at Θ = 2π/3 (a 30° wedge's keel) they leave a π/6 sector
+    empty and fill another twice. 2 (no extension, the double mirror where it is behind
+    both lines) where Θ ≤ π/2."""
+    c = vert_x[cv[1]]
+    cos_t = wp.dot(wp.normalize(vert_x[cv[0]] - c), wp.normalize(vert_x[cv[2]] - c))
+    theta = wp.acos(wp.clamp(cos_t, -1.0, 1.0))
+    if theta <= 0.5 * wp.pi:
+        return 2.0
+    return wp.cos(wp.min(theta, wp.pi - 0.5 * theta))
+
+
+@wp.func
 def nearest_on_piece(
     x: wp.vec3,
     first: int,
     nseg: int,
     closed: int,
+    ends: wp.vec2i,
+    corner: wp.array(dtype=wp.vec3i),
     vert_x: wp.array(dtype=wp.vec3),
     vert_v: wp.array(dtype=wp.vec3),
 ):
-    """Mirror data of x across piece: (ok, normal n, signed distance d, wall velocity V_p)."""
+    """Mirror data of x across piece: (ok, normal n, signed distance d, wall velocity V_p).
+    ``ends``: the corners at the piece's first and last vertex (−1 at an open end)."""
     best = float(1.0e30)
     best_s = int(-1)
     best_t = float(0.0)
@@ -125,20 +150,34 @@ def nearest_on_piece(
     d = wp.dot(x - a, n)
     vp = (1.0 - best_t) * vert_v[ia] + best_t * vert_v[ib]
     if best_t <= 0.0 or best_t >= 1.0:
-        # nearest point is a vertex: an open end gives no ghost, an inner vertex a radial one
-        # on the side of its two segments' normals
+        # nearest point is a vertex: an open end gives no ghost, a corner's end the mirror
+        # across its segment's line within the corner's reach (``image_reach``), an inner
+        # vertex a radial one on the side of its two segments' normals
         k = best_s
         if best_t >= 1.0:
             k = best_s + 1
         iv = piece_vertex(first, nseg, closed, k)
         c = vert_x[iv]
         r = x - c
-        d = wp.length(r)
-        if d > 0.0:
-            n = r / d
         vp = vert_v[iv]
+        at_corner = int(-1)
+        along = b - a
+        if closed == 0 and k == 0:
+            at_corner = ends[0]
+        if closed == 0 and k == nseg:
+            at_corner = ends[1]
+            along = a - b
+        extended = int(0)
+        if at_corner >= 0 and d > 0.0:
+            reach = image_reach(corner[at_corner], vert_x) * wp.length(r)
+            if wp.dot(r, wp.normalize(along)) >= reach:
+                extended = 1
+        if extended == 0:
+            d = wp.length(r)
+            if d > 0.0:
+                n = r / d
         if closed == 0 and (k == 0 or k == nseg):
-            ok = 0
+            ok = extended
         else:
             k_prev = k - 1
             if closed == 1:
@@ -158,11 +197,11 @@ def piece_ghost(
     walls: WallGeometry,
 ):
     """(d, |d|, x_G, V_G, n) of the mirror of particle (x_i, V_i) across piece p, at the
-    distance d along the normal n; d ≤ 0 where there is none (behind the piece, or nearest
-    to an open end)."""
+    distance d along the normal n; d ≤ 0 where there is none (behind the piece, nearest to
+    an open end, or nearest to a corner's end and beyond the corner's reach)."""
     ok, n, d, vp = nearest_on_piece(
-        xi, walls.piece_first[p], walls.piece_nseg[p], walls.piece_closed[p], walls.vert_x,
-        walls.vert_v,
+        xi, walls.piece_first[p], walls.piece_nseg[p], walls.piece_closed[p],
+        walls.piece_corner[p], walls.corner, walls.vert_x, walls.vert_v,
     )
     near = wp.abs(d)
     if ok == 0:
@@ -185,7 +224,8 @@ def corner_ghost(
 ):
     """(max(d1, d2), max(|d1|, |d2|), x_G, V_G, n1, n2) of the double mirror of particle
     (x_i, V_i) at the corner cv, d1 and d2 its distances to the two lines of normals n1, n2;
-    the first is −1 where it is behind either line or the image is not behind both."""
+    the first is −1 where it is behind either line, or the image is not behind both or lies
+    within the corner's reach of a line, where that line's mirror fills (``image_reach``)."""
     c = vert_x[cv[1]]
     n1 = left_normal(vert_x[cv[0]], c)
     n2 = left_normal(c, vert_x[cv[2]])
@@ -197,6 +237,11 @@ def corner_ghost(
     v1 = reflection(n1) * vi + 2.0 * wp.dot(vc, n1) * n1
     d = wp.max(d1, d2)
     if d1 <= 0.0 or d2 <= 0.0 or wp.dot(xg - c, n1) >= 0.0 or wp.dot(xg - c, n2) >= 0.0:
+        d = -1.0
+    reach = image_reach(cv, vert_x) * wp.length(xg - c)
+    if wp.dot(xg - c, wp.normalize(vert_x[cv[0]] - c)) >= reach:
+        d = -1.0
+    if wp.dot(xg - c, wp.normalize(vert_x[cv[2]] - c)) >= reach:
         d = -1.0
     near = wp.max(wp.abs(d1), wp.abs(d2))
     return d, near, xg, reflection(n2) * v1 + 2.0 * wp.dot(vc, n2) * n2, n1, n2

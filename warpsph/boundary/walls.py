@@ -32,7 +32,8 @@ class WallGeometry:
     """The walls on the device (``WallSet.geometry``, read by ``ghosts.py``): per piece its
     first vertex, segment count, closedness and box (padded by the reach of a ghost); per
     corner its three vertices (before, at, after) and the box of the points within reach of
-    both its lines; the vertices' positions and velocities; per ghost kind (index kind +
+    both its lines; per piece the corners at its first and last vertex (−1 at an open end,
+    ``ghosts.py``); the vertices' positions and velocities; per ghost kind (index kind +
     n_corners, ``ghosts.py``) 1 where it is absorbing (a piece of absorbing segments, or a
     corner next to one)."""
 
@@ -46,6 +47,7 @@ class WallGeometry:
     corner_lo: wp.array(dtype=wp.vec3)
     corner_hi: wp.array(dtype=wp.vec3)
     n_corners: int
+    piece_corner: wp.array(dtype=wp.vec2i)
     vert_x: wp.array(dtype=wp.vec3)
     vert_v: wp.array(dtype=wp.vec3)
     kind_absorbing: wp.array(dtype=int)
@@ -200,6 +202,11 @@ class WallSet:
         self.corner = wp.array(
             c if len(c) else np.zeros((1, 3), np.int32), dtype=wp.vec3i, device=device
         )
+        ends = np.full((max(self.n_pieces, 1), 2), -1, np.int32)  # corner q: end of a, start of b
+        for q, (a, b) in enumerate(corner_pieces):
+            ends[a, 1] = q
+            ends[b, 0] = q
+        self.piece_corner = wp.array(ends, dtype=wp.vec2i, device=device)
         self.vert_x = wp.zeros(max(n_vert, 1), dtype=wp.vec3, device=device)
         self.vert_v = wp.zeros(max(n_vert, 1), dtype=wp.vec3, device=device)
         self.piece_lo = wp.zeros(max(self.n_pieces, 1), dtype=wp.vec3, device=device)
@@ -220,8 +227,8 @@ class WallSet:
         )
         self.geometry = WallGeometry()
         for name in ("piece_first", "piece_nseg", "piece_closed", "piece_lo", "piece_hi",
-                     "n_pieces", "corner", "corner_lo", "corner_hi", "n_corners", "vert_x",
-                     "vert_v", "kind_absorbing"):
+                     "n_pieces", "corner", "corner_lo", "corner_hi", "n_corners", "piece_corner",
+                     "vert_x", "vert_v", "kind_absorbing"):
             setattr(self.geometry, name, getattr(self, name))
         self.moving = any(w.motion is not None or any(w.velocity) for w in walls)
         self._placed = False
