@@ -10,8 +10,8 @@ similarity force on average, the sampled force (eq 18, the face's wet points) wi
 the reaction, and the peak pressure coefficient within 10 % of Zhao & Faltinsen's
 Cp_max = 6.927.
 
-Conservation, at 10° shifted (the scheme's ζ = 0.05) in a rigid tank at c0 = 1000 m/s, whose
-echo reaches the keel after the run: the reaction's impulse within 2 % of the water's
+Conservation, at 10° shifted (ζ = 0.05, the elastic gate's) in a rigid tank at c0 = 1000 m/s,
+to 1.5 ms, before its echo reaches the keel: the reaction's impulse within 2 % of the water's
 momentum, the sampled force's within 5 %, the pressure peak at Zhao & Faltinsen's height
 within 25 %, and the density variation above 1 %, as the seed paper reports, and under 5 %.
 
