@@ -34,10 +34,11 @@ Face = Callable[[float], tuple[np.ndarray, np.ndarray]]
 def wedge_params(c0: float, speed: float = 30.0, deadrise_deg: float = 10.0,
                  panel_length: float = 0.6, n_nearest: int = 6) -> dict[str, Param]:
     """The parameters of a wedge entry: the wedge, the water's sound speed, the tank and the
-    pressure probes, with the scene's defaults. The tank is unbounded water to 2.5 ms: the
-    smallest whose absorbing floor and far side leave the probes as a tank twice as large
-    does (``tests/scenes/test_wedge_tank.py``); in a smaller one the water's near field
-    reaches the boundaries and raises the loads."""
+    pressure probes, with the scene's defaults. The tank is unbounded water to 2.5 ms at
+    c0 = 2000 m/s: the smallest whose absorbing floor and far side leave the probes as a
+    rigid tank whose echo comes after the run does (``tests/scenes/test_wedge_tank.py``); in
+    a smaller one the water's near field reaches the boundaries and raises the loads, and at
+    a higher c0 it does so in this one too (docs/scheme.md, Known limits)."""
     return {
         "speed": Param(speed, "m/s", "constant entry speed of the wedge", valid=POSITIVE),
         "deadrise_deg": Param(deadrise_deg, "°", "deadrise angle of the wedge"),

@@ -18,10 +18,10 @@ within 25 %, and the density variation above 1 %, as the seed paper reports, and
 With -m slow the 30° wedge at 5 mm against the same bounds and targets.
 
 The targets not met are strict xfails, which fail the suite once they pass: the sampled
-force and its peak carry the first particle row's excess pressure at 10°, and so does the
-keel pressure late in the run; the peak's Cp and height are cut by the jet root, thinner than
-dx; at 30° the keel pressure and the reaction scatter once the spray root's sampled pressure
-turns negative (docs/scheme.md, Known limits)."""
+force and its peak carry the first particle row's excess pressure at 10°, and the keel
+pressure late in the run the tank's hold on the water's near field; the peak's Cp and height
+are cut by the jet root, thinner than dx; at 30° the keel pressure and the reaction scatter
+once the spray root's sampled pressure turns negative (docs/scheme.md, Known limits)."""
 
 from functools import cache
 
@@ -111,7 +111,8 @@ def test_the_reaction_is_the_rate_of_the_water_s_momentum():
                                                            impulse)
 
 
-NOT_MET = "the first row's excess, the jet root, the late spray root: docs/scheme.md, Known limits"
+NOT_MET = ("the first row's excess, the jet root, the tank's near field, the late spray root: "
+           "docs/scheme.md, Known limits")
 
 
 @pytest.mark.xfail(strict=True, reason=NOT_MET)

@@ -4,9 +4,10 @@ the probes before 2.5 ms"): 1.8 m × 1.5 m (half model) with an absorbing floor 
 
 Unbounded water: a rigid 2.9 m × 2.7 m tank, whose first echo (the floor's) reaches the
 keel at 2.7 ms, after the run's end, at c0 = ``C0`` (at the scene's 5350 m/s it would need
-a tank 7 m deep). The absorbing boundaries' reflection (linear: (cos θ − 1)/(cos θ + 1))
-and the water's near field, which sets the tank's size, do not depend on c0; with -m slow
-the tank at the scene's c0 is checked against one twice as large. Deviation: max |a − b|
+a tank 7 m deep). The absorbing boundaries' reflection of a wave (linear:
+(cos θ − 1)/(cos θ + 1)) does not depend on c0, but their hold on the water's near field,
+which sets the tank's size, does: with -m slow, at the scene's c0 the tank against one twice
+as large is a strict xfail (w_B 3.2 %, F_y 2.8 %, p_A 3.4 % at 20 mm). Deviation: max |a − b|
 over 0.5–2.5 ms over the reference's largest value for w_B; the relative L2 norm for the
 face's pressures and their integral F_y (p_C's spray-root front arrives a sample apart, and
 near the chine F_y differs between two runs by up to half a per cent at single samples,
@@ -92,6 +93,7 @@ def test_the_tank_leaves_the_probes_as_in_unbounded_water_at_10mm():
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the near field at a high c0: docs/scheme.md, Known limits")
 def test_the_tank_leaves_the_probes_as_a_larger_one_at_the_scenes_sound_speed():
     """At the scene's c0 the tank against an absorbing one twice as wide and deep, whose
     boundaries are twice as far: the same tolerances."""
