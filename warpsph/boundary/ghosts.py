@@ -96,8 +96,16 @@ def piece_vertex(first: int, nseg: int, closed: int, k: int) -> int:
 
 
 @wp.func
-def image_reach(cv: wp.vec3i, vert_x: wp.array(dtype=wp.vec3)) -> float:
-    """cos Θ' of the concave corner cv (vertices before, at, after): a particle at an angle
+def corner_arms(cv: wp.vec3i, vert_x: wp.array(dtype=wp.vec3)):
+    """The unit vectors from the corner cv (vertices before, at, after) along its two
+    pieces."""
+    c = vert_x[cv[1]]
+    return wp.normalize(vert_x[cv[0]] - c), wp.normalize(vert_x[cv[2]] - c)
+
+
+@wp.func
+def image_reach(u1: wp.vec3, u2: wp.vec3) -> float:
+    """cos Θ' of the concave corner of arms u1, u2 (``corner_arms``): a particle at an angle
     up to Θ' = min(Θ, π − Θ/2) from one of its lines has its mirror across that whole line,
     and the corner's double mirror fills what lies farther than Θ' from both, so that the
     water's images fill the rest of the kernel's support around the corner once, whatever
@@ -106,9 +114,7 @@ def image_reach(cv: wp.vec3i, vert_x: wp.array(dtype=wp.vec3)) -> float:
     do that only where Θ = π/2: at Θ = 2π/3 (a 30° wedge's keel) they leave a π/6 sector
     empty and fill another twice. 2 (no extension, the double mirror where it is behind
     both lines) where Θ ≤ π/2."""
-    c = vert_x[cv[1]]
-    cos_t = wp.dot(wp.normalize(vert_x[cv[0]] - c), wp.normalize(vert_x[cv[2]] - c))
-    theta = wp.acos(wp.clamp(cos_t, -1.0, 1.0))
+    theta = wp.acos(wp.clamp(wp.dot(u1, u2), -1.0, 1.0))
     if theta <= 0.5 * wp.pi:
         return 2.0
     return wp.cos(wp.min(theta, wp.pi - 0.5 * theta))
@@ -169,7 +175,8 @@ def nearest_on_piece(
             along = a - b
         extended = int(0)
         if at_corner >= 0 and d > 0.0:
-            reach = image_reach(corner[at_corner], vert_x) * wp.length(r)
+            u1, u2 = corner_arms(corner[at_corner], vert_x)
+            reach = image_reach(u1, u2) * wp.length(r)
             if wp.dot(r, wp.normalize(along)) >= reach:
                 extended = 1
         if extended == 0:
@@ -238,10 +245,9 @@ def corner_ghost(
     d = wp.max(d1, d2)
     if d1 <= 0.0 or d2 <= 0.0 or wp.dot(xg - c, n1) >= 0.0 or wp.dot(xg - c, n2) >= 0.0:
         d = -1.0
-    reach = image_reach(cv, vert_x) * wp.length(xg - c)
-    if wp.dot(xg - c, wp.normalize(vert_x[cv[0]] - c)) >= reach:
-        d = -1.0
-    if wp.dot(xg - c, wp.normalize(vert_x[cv[2]] - c)) >= reach:
+    u1, u2 = corner_arms(cv, vert_x)
+    reach = image_reach(u1, u2) * wp.length(xg - c)
+    if wp.dot(xg - c, u1) >= reach or wp.dot(xg - c, u2) >= reach:
         d = -1.0
     near = wp.max(wp.abs(d1), wp.abs(d2))
     return d, near, xg, reflection(n2) * v1 + 2.0 * wp.dot(vc, n2) * n2, n1, n2
